@@ -1,0 +1,101 @@
+cmake_minimum_required(VERSION 3.22)
+project(mixsph VERSION 0.1.0 DESCRIPTION "Dynamic non-equilibrium mixture model for multiphase SPH" LANGUAGES CXX)
+
+option(MIXSPH_NATIVE "Tune Release builds for the building machine (-march=native); OFF for a portable binary" ON)
+option(MIXSPH_DOUBLE "Particle fields in double precision instead of float" OFF)
+option(MIXSPH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MIXSPH_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(MIXSPH_WERROR "Treat warnings as errors" OFF)
+option(MIXSPH_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(OpenMP REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+
+# Options every target of the project shares.
+add_library(mixsph_options INTERFACE)
+target_compile_options(mixsph_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-sign-compare
+                                                 -Wno-missing-field-initializers)
+if(MIXSPH_WERROR)
+  target_compile_options(mixsph_options INTERFACE -Werror)
+endif()
+if(MIXSPH_NATIVE)
+  target_compile_options(mixsph_options INTERFACE $<$<CONFIG:Release,RelWithDebInfo>:-march=native>)
+endif()
+if(MIXSPH_DOUBLE)
+  target_compile_definitions(mixsph_options INTERFACE MIXSPH_DOUBLE)
+endif()
+if(MIXSPH_SANITIZE)
+  target_compile_options(mixsph_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(mixsph_options INTERFACE -fsanitize=address,undefined)
+endif()
+target_link_libraries(mixsph_options INTERFACE OpenMP::OpenMP_CXX)
+target_include_directories(mixsph_options INTERFACE ${PROJECT_SOURCE_DIR}/src)
+
+# What the build was made with, recorded beside every run.
+execute_process(COMMAND git describe --always --dirty --tags WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE MIXSPH_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT MIXSPH_GIT_DESCRIBE)
+  set(MIXSPH_GIT_DESCRIBE "unknown")
+endif()
+if(MIXSPH_DOUBLE)
+  set(MIXSPH_PRECISION "double")
+else()
+  set(MIXSPH_PRECISION "float")
+endif()
+configure_file(src/core/build_info.cpp.in ${PROJECT_BINARY_DIR}/generated/build_info.cpp @ONLY)
+
+# One library per module, in dependency order.
+add_library(mixsph_core STATIC src/core/parallel.cpp ${PROJECT_BINARY_DIR}/generated/build_info.cpp)
+target_link_libraries(mixsph_core PUBLIC mixsph_options)
+
+add_library(mixsph_neighbors STATIC src/neighbors/cell_sort.cpp src/neighbors/neighbor_list.cpp)
+target_link_libraries(mixsph_neighbors PUBLIC mixsph_core)
+
+add_library(mixsph_particles STATIC src/particles/field_store.cpp)
+target_link_libraries(mixsph_particles PUBLIC mixsph_core)
+
+add_library(mixsph_boundaries STATIC src/boundaries/boundary_particles.cpp src/boundaries/akinci_boundary.cpp
+                                     src/boundaries/wall_sampling.cpp)
+target_link_libraries(mixsph_boundaries PUBLIC mixsph_neighbors)
+
+add_library(mixsph_transport STATIC src/transport/phase_transport.cpp src/transport/lambda_correction.cpp
+                                    src/transport/old_fix.cpp)
+target_link_libraries(mixsph_transport PUBLIC mixsph_neighbors mixsph_particles)
+
+add_library(mixsph_mixture STATIC src/mixture/mixture_solver.cpp src/mixture/density_pressure.cpp
+                                  src/mixture/pair_forces.cpp src/mixture/phase_velocities.cpp
+                                  src/mixture/diagnostics.cpp)
+target_link_libraries(mixsph_mixture PUBLIC mixsph_transport mixsph_boundaries mixsph_particles)
+
+add_library(mixsph_scene STATIC src/scene/schema.cpp src/scene/scene_schema.cpp src/scene/scene_loader.cpp
+                                src/scene/scene_builder.cpp)
+target_link_libraries(mixsph_scene PUBLIC mixsph_mixture nlohmann_json::nlohmann_json)
+
+add_library(mixsph_io STATIC src/io/ply_writer.cpp src/io/stats_writer.cpp src/io/run_output.cpp src/io/simulation.cpp
+                             src/io/atomic_file.cpp)
+target_link_libraries(mixsph_io PUBLIC mixsph_scene)
+
+add_library(mixsph_app STATIC app/run_command.cpp app/bench_command.cpp app/progress.cpp)
+target_link_libraries(mixsph_app PUBLIC mixsph_io CLI11::CLI11)
+target_include_directories(mixsph_app PUBLIC ${PROJECT_SOURCE_DIR})
+
+add_executable(mixsph app/main.cpp)
+target_link_libraries(mixsph PRIVATE mixsph_app)
+set_target_properties(mixsph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+if(MIXSPH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MIXSPH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,32 @@
+#pragma once
+// The subcommands of the mixsph program. Each returns the process exit status:
+// 0 success, 2 bad input (nothing written), 3 the simulation blew up.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mixsph {
+
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitBlowUp = 3;
+
+struct RunArgs {
+  std::string scene, out;
+  std::optional<double> endTime;
+  std::optional<std::uint64_t> steps;
+  int threads = 0;
+  std::vector<std::string> sets;
+  bool quiet = false;
+};
+int runCommand(const RunArgs& args);
+
+struct BenchArgs {
+  std::vector<std::string> scenes;
+  int steps = 50, warmup = 10, threads = 0;
+  std::vector<std::string> sets;
+  bool json = false;
+};
+int benchCommand(const BenchArgs& args);
+
+}  // namespace mixsph

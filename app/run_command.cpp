@@ -1,0 +1,38 @@
+#include <cstdio>
+
+#include "app/commands.hpp"
+#include "app/progress.hpp"
+#include "core/error.hpp"
+#include "io/simulation.hpp"
+#include "scene/scene_loader.hpp"
+
+namespace mixsph {
+
+int runCommand(const RunArgs& args) {
+  // Everything that can be wrong with the input is found before the output folder exists.
+  Scene scene = loadScene(args.scene, args.sets);
+  if (args.endTime && *args.endTime <= 0) throw InputError("--end-time", "must be > 0");
+  Simulation sim(std::move(scene), args.scene, ExecutionPolicy{args.threads});
+  RunLimits limits{args.endTime, args.steps};
+
+  RunOutput output(args.out, sim.scene());
+  if (!args.quiet)
+    std::fprintf(stderr, "mixsph: %s, %u fluid and %u wall particles, %llu steps of %.3g ms -> %s\n",
+                 sim.scene().name.c_str(), sim.solver().particleCount(), sim.solver().walls().particleCount(),
+                 static_cast<unsigned long long>(sim.totalSteps(limits)), sim.solver().params().timeStep * 1e3,
+                 args.out.c_str());
+  const auto progress = makeProgress(args.quiet);
+  const RunResult result = sim.run(limits, &output, progress.get());
+  if (!result.completed) {
+    std::fprintf(stderr, "mixsph: error: %s\nmixsph: the %llu frames written before stay in %s\n",
+                 result.failure.c_str(), static_cast<unsigned long long>(result.frames), args.out.c_str());
+    return kExitBlowUp;
+  }
+  if (!args.quiet)
+    std::fprintf(stderr, "mixsph: done, %llu steps in %.1f s (%.2f ms/step), %llu frames\n",
+                 static_cast<unsigned long long>(result.steps), result.wallSeconds, result.meanMs.step,
+                 static_cast<unsigned long long>(result.frames));
+  return 0;
+}
+
+}  // namespace mixsph

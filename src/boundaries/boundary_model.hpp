@@ -1,0 +1,44 @@
+#pragma once
+// How walls act on the fluid. A boundary model contributes to the density estimate and to
+// the forces; it is called once per stage (never per particle), so the solver's loops do not
+// branch on the kind of boundary.
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/parallel.hpp"
+#include "kernels/cubic_spline.hpp"
+#include "neighbors/uniform_grid.hpp"
+
+namespace mixsph {
+
+class BoundaryModel {
+ public:
+  virtual ~BoundaryModel() = default;
+
+  // Once, before the first step: the grid the fluid is searched with.
+  virtual void prepare(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
+                       Real spacing) = 0;
+  // Every step, after the fluid is sorted: which wall samples each fluid particle sees.
+  virtual void findNeighbors(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
+                             std::span<const Vec3> x) = 0;
+  // Adds the walls' share of rho_i / rho_m,i.
+  virtual void addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, std::span<const Vec3> x,
+                          std::span<Real> ratio) const = 0;
+  // Adds the walls' pressure (and friction) force per unit volume of the fluid particle.
+  struct ForceInputs {
+    std::span<const Vec3> x, u;
+    std::span<const Real> rho, p, rhoM;
+    Real wallViscosity = 0, epsH2 = 0;
+  };
+  virtual void addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
+                         std::span<Vec3> f) const = 0;
+
+  virtual Index particleCount() const = 0;
+  virtual std::span<const Vec3> particlePositions() const = 0;
+  virtual std::size_t allocatedBytes() const = 0;
+};
+
+}  // namespace mixsph

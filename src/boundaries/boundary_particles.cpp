@@ -1,0 +1,44 @@
+#include "boundaries/boundary_particles.hpp"
+
+#include <cmath>
+
+#include "neighbors/cell_sort.hpp"
+#include "neighbors/neighbor_list.hpp"
+
+namespace mixsph {
+
+Real BoundaryParticles::flatWallGamma(const CubicSplineKernel& kernel, Real spacing) {
+  const int reach = int(std::ceil(kernel.supportRadius() / spacing));
+  double sum = 0;
+  for (int a = -reach; a <= reach; ++a)
+    for (int b = -reach; b <= reach; ++b) sum += kernel.W(spacing * std::sqrt(Real(a * a + b * b)));
+  return Real(sum * double(spacing) * spacing * spacing);
+}
+
+void BoundaryParticles::prepare(const ExecutionPolicy& policy, const UniformGrid& grid,
+                                const CubicSplineKernel& kernel, Real spacing) {
+  CellSort sort;
+  const Box everywhere{Vec3d(-1e300, -1e300, -1e300), Vec3d(1e300, 1e300, 1e300)};
+  sort.sort(policy, grid, everywhere, x_);
+  std::vector<Vec3> x(x_.size()), v(v_.size());
+  const auto order = sort.order();
+  for (Index i = 0; i < order.size(); ++i) {
+    x[i] = x_[order[i]];
+    v[i] = v_[order[i]];
+  }
+  x_.swap(x);
+  v_.swap(v);
+  cellStart_.assign(sort.cellStart().begin(), sort.cellStart().end());
+
+  NeighborList neighbors;
+  neighbors.build(policy, grid, kernel.supportRadius(), x_, x_, cellStart_, /*excludeSelf=*/false);
+  volume_.resize(x_.size());
+  const Real gamma = flatWallGamma(kernel, spacing);
+  forEachParticle(policy, size(), [&](Index b) {
+    Real sum = 0;
+    for (Index c : neighbors[b]) sum += kernel.W(norm(x_[b] - x_[c]));
+    volume_[b] = gamma / sum;
+  });
+}
+
+}  // namespace mixsph

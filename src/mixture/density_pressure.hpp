@@ -1,0 +1,24 @@
+#pragma once
+// SPEC section 2, steps 2-3: the number-density estimate (Eq. 11) and the Tait equation of
+// state (Eq. 12).
+
+#include <span>
+
+#include "core/parallel.hpp"
+#include "kernels/cubic_spline.hpp"
+#include "neighbors/neighbor_list.hpp"
+
+namespace mixsph {
+
+// Eq. 11, rho_i = m_i sum_j W_ij with m_i = rho_m,i V0, written as the ratio
+// rho_i / rho_m,i = V0 (W(0) + sum_{j != i} W_ij) so that it does not depend on the masses
+// of the neighbours (the number-density form of Solenthaler & Pajarola 2008).
+void computeDensityRatio(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, Real V0,
+                         const NeighborList& neighbors, std::span<const Vec3> x, std::span<Real> ratio);
+
+// Eq. 12 with exponent 7, clamped at zero: p_i = max(0, kappa rho_m,i (ratio^7 - 1)).
+// `rho` holds the ratio on entry and the density rho_i = ratio rho_m,i on return; V_i = m_i / rho_i.
+void computePressure(const ExecutionPolicy& policy, Real kappa, Real V0, std::span<const Real> rhoM,
+                     std::span<Real> rho, std::span<Real> p, std::span<Real> V);
+
+}  // namespace mixsph

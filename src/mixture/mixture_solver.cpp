@@ -1,0 +1,257 @@
+#include "mixture/mixture_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+#include "core/error.hpp"
+#include "core/timer.hpp"
+#include "mixture/density_pressure.hpp"
+#include "mixture/pair_forces.hpp"
+#include "mixture/phase_velocities.hpp"
+
+namespace mixsph {
+
+namespace {
+
+// The grid covers the domain and a margin for the walls around it (they may lie outside).
+UniformGrid makeGrid(const SolverParams& params, std::span<const Vec3> wallPoints) {
+  Vec3d lo = params.domain.lo, hi = params.domain.hi;
+  for (const Vec3& b : wallPoints) {
+    lo = cwiseMin(lo, Vec3d(b));
+    hi = cwiseMax(hi, Vec3d(b));
+  }
+  const double h = params.supportRadius();
+  return UniformGrid(lo - Vec3d(2 * h, 2 * h, 2 * h), hi + Vec3d(2 * h, 2 * h, 2 * h), h);
+}
+
+}  // namespace
+
+MixtureSolver::MixtureSolver(const SolverParams& params, PhaseTable phases, const InitialFluid& fluid,
+                             std::unique_ptr<BoundaryModel> walls, ExecutionPolicy policy)
+    : params_(params),
+      phases_(std::move(phases)),
+      policy_(policy),
+      kernel_(Real(params.supportRadius())),
+      walls_(std::move(walls)),
+      transport_(params.transport) {
+  const Index K = phases_.count();
+  fields_.x = store_.add<Vec3>("x");
+  fields_.alpha = store_.add<Real>("alpha", K);
+  fields_.uk = store_.add<Vec3>("uk", K);
+  fields_.u = store_.add<Vec3>("u");
+  fields_.rhoM = store_.add<Real>("rhoM");
+  fields_.id = store_.add<Index>("id");
+  fields_.rho = store_.add<Real>("rho", 1, FieldRole::Scratch);
+  fields_.p = store_.add<Real>("p", 1, FieldRole::Scratch);
+  fields_.V = store_.add<Real>("V", 1, FieldRole::Scratch);
+  fields_.f = store_.add<Vec3>("f", 1, FieldRole::Scratch);
+  fields_.uNext = store_.add<Vec3>("uNext", 1, FieldRole::Scratch);
+  fields_.drift = store_.add<Vec3>("drift", K, FieldRole::Scratch);
+  fields_.alphaNext = store_.add<Real>("alphaNext", K, FieldRole::Scratch);
+
+  const Index n = Index(fluid.x.size());
+  initialCount_ = n;
+  store_.resize(n);
+  auto x = store_.get(fields_.x);
+  auto alpha = store_.get(fields_.alpha);
+  auto uk = store_.get(fields_.uk);
+  auto u = store_.get(fields_.u);
+  auto id = store_.get(fields_.id);
+  for (Index i = 0; i < n; ++i) {
+    x[i] = fluid.x[i];
+    u[i] = fluid.u.empty() ? Vec3{} : fluid.u[i];
+    id[i] = i;
+    for (Index k = 0; k < K; ++k) {
+      alpha[std::size_t(i) * K + k] = fluid.alpha[std::size_t(i) * K + k];
+      uk[std::size_t(i) * K + k] = u[i];
+    }
+  }
+  updateFromFractions();
+
+  grid_ = makeGrid(params_, walls_->particlePositions());
+  walls_->prepare(policy_, grid_, kernel_, Real(params_.spacing));
+  // Frame 0 shows densities and pressures: evaluate them for the initial state.
+  sortAndFindNeighbors();
+  computeDensityAndPressure();
+  checkHealth();
+}
+
+void MixtureSolver::step() {
+  Stopwatch total;
+  StageTimes t;
+  {
+    ScopedTimer s(t.neighbors);
+    sortAndFindNeighbors();  // 1. sort into the grid, neighbour lists
+  }
+  {
+    ScopedTimer s(t.density);
+    computeDensityAndPressure();  // 2-3. Eq. 11, 12
+  }
+  {
+    ScopedTimer s(t.momentum);
+    computeForces();     // 4. Eq. 13, 14
+    updateVelocities();  // 5-6. Eq. 15, 16 (or the equilibrium drift)
+    advect();            // 7.
+  }
+  {
+    ScopedTimer s(t.transport);
+    transportPhases();      // 8. Algorithm 2
+    updateFromFractions();  // 9. normalised fractions -> rho_m, m
+  }
+  ++steps_;
+  t.step = total.milliseconds();
+  times_ = t;
+  checkHealth();
+}
+
+void MixtureSolver::sortAndFindNeighbors() {
+  // Fluid is removed a support radius beyond the domain: a particle pressed against a wall
+  // that coincides with the domain's face may cross that face by a fraction of s.
+  const double h = params_.supportRadius();
+  const Box keep{params_.domain.lo - Vec3d(h, h, h), params_.domain.hi + Vec3d(h, h, h)};
+  sort_.sort(policy_, grid_, keep, store_.get(fields_.x));
+  removed_ += sort_.removedCount();
+  store_.permute(policy_, sort_.order());
+  const auto x = std::as_const(store_).get(fields_.x);
+  neighbors_.build(policy_, grid_, kernel_.supportRadius(), x, x, sort_.cellStart(), /*excludeSelf=*/true);
+  walls_->findNeighbors(policy_, grid_, kernel_, x);
+}
+
+void MixtureSolver::computeDensityAndPressure() {
+  const auto x = std::as_const(store_).get(fields_.x);
+  const auto rho = store_.get(fields_.rho);
+  const Real V0 = Real(params_.restVolume());
+  computeDensityRatio(policy_, kernel_, V0, neighbors_, x, rho);
+  walls_->addDensity(policy_, kernel_, x, rho);
+  computePressure(policy_, Real(params_.resolvedStiffness()), V0, std::as_const(store_).get(fields_.rhoM), rho,
+                  store_.get(fields_.p), store_.get(fields_.V));
+}
+
+void MixtureSolver::computeForces() {
+  const FieldStore& s = store_;
+  const Real h = kernel_.supportRadius();
+  const Real epsH2 = Real(params_.epsilon) * h * h;
+  PairForceParams c{Real(params_.viscosity), epsH2, Real(params_.restVolume())};
+  const auto f = store_.get(fields_.f);
+  computePairForces(policy_, kernel_, c, neighbors_, s.get(fields_.x), s.get(fields_.u), s.get(fields_.rho),
+                    s.get(fields_.p), s.get(fields_.V), s.get(fields_.rhoM), f);
+  BoundaryModel::ForceInputs in{s.get(fields_.x), s.get(fields_.u),  s.get(fields_.rho),
+                                s.get(fields_.p), s.get(fields_.rhoM), Real(params_.wallViscosity), epsH2};
+  walls_->addForces(policy_, kernel_, in, f);
+}
+
+void MixtureSolver::updateVelocities() {
+  const FieldStore& s = store_;
+  PhaseVelocityInputs in;
+  in.phases = phases_.count();
+  in.rhoK = phases_.restDensities();
+  in.dt = Real(params_.timeStep);
+  in.gravity = Vec3(params_.gravity);
+  in.kd = Real(params_.drag.coefficient);
+  in.alpha = s.get(fields_.alpha);
+  in.rhoM = s.get(fields_.rhoM);
+  in.f = s.get(fields_.f);
+  in.u = s.get(fields_.u);
+  in.rho = s.get(fields_.rho);
+  in.separation = Real(params_.separation);
+  in.threshold = Real(params_.phaseThreshold);
+  const PhaseVelocityOutputs out{store_.get(fields_.uk), store_.get(fields_.uNext), store_.get(fields_.drift)};
+  if (params_.model == MixtureModel::Dynamic)
+    updatePhaseVelocities(policy_, params_.drag.integration, in, out);
+  else
+    updateEquilibriumVelocities(policy_, in, out);
+}
+
+void MixtureSolver::advect() {
+  store_.swap(fields_.u, fields_.uNext);
+  const auto x = store_.get(fields_.x);
+  const auto u = std::as_const(store_).get(fields_.u);
+  const Real dt = Real(params_.timeStep);
+  forEachParticle(policy_, store_.size(), [&](Index i) { x[i] += u[i] * dt; });
+}
+
+void MixtureSolver::transportPhases() {
+  const FieldStore& s = store_;
+  const Real h = kernel_.supportRadius();
+  TransportInputs in;
+  in.phases = phases_.count();
+  in.dt = Real(params_.timeStep);
+  in.V0 = Real(params_.restVolume());
+  in.diffusion = Real(params_.diffusion);
+  in.epsH2 = Real(params_.epsilon) * h * h;
+  in.kernel = &kernel_;
+  in.neighbors = &neighbors_;
+  in.x = s.get(fields_.x);
+  in.alpha = s.get(fields_.alpha);
+  in.drift = s.get(fields_.drift);
+  transportReport_ = transport_.transport(policy_, in, store_.get(fields_.alphaNext));
+  store_.swap(fields_.alpha, fields_.alphaNext);
+}
+
+void MixtureSolver::updateFromFractions() {
+  const Index K = phases_.count();
+  const auto alpha = std::as_const(store_).get(fields_.alpha);
+  const auto uk = store_.get(fields_.uk);
+  const auto u = store_.get(fields_.u);
+  const auto rhoM = store_.get(fields_.rhoM);
+  const Real threshold = Real(params_.phaseThreshold);
+  forEachParticle(policy_, store_.size(), [&](Index i) {
+    const Real* a = &alpha[std::size_t(i) * K];
+    Vec3* v = &uk[std::size_t(i) * K];
+    rhoM[i] = phases_.mixtureRestDensity(a);
+    Vec3 um{};
+    for (Index k = 0; k < K; ++k) um += v[k] * a[k];
+    // A phase that has (almost) left the particle has no velocity of its own: it moves with
+    // the mixture, so a phase entering an empty particle starts at the mixture velocity.
+    for (Index k = 0; k < K; ++k)
+      if (a[k] < threshold) v[k] = um;
+    Vec3 uNew{};
+    for (Index k = 0; k < K; ++k) uNew += v[k] * a[k];
+    u[i] = uNew;
+  });
+}
+
+void MixtureSolver::checkHealth() const {
+  const Index K = phases_.count();
+  const Index n = store_.size();
+  const auto x = store_.get(fields_.x);
+  const auto u = store_.get(fields_.u);
+  const auto uk = store_.get(fields_.uk);
+  const auto alpha = store_.get(fields_.alpha);
+  // The first offending particle in index order, or n: the same for any thread count.
+  const Real limit = Real(0.5) * kernel_.supportRadius() / Real(params_.timeStep);
+  auto& first = healthScratch_;
+  first.assign(blockCount(n), n);
+  forEachBlock(policy_, n, [&](Index begin, Index end, Index b) {
+    for (Index i = begin; i < end; ++i) {
+      bool ok = isFinite(x[i]) && isFinite(u[i]) && squaredNorm(u[i]) <= limit * limit;
+      for (Index k = 0; k < K; ++k)
+        ok = ok && std::isfinite(alpha[std::size_t(i) * K + k]) && isFinite(uk[std::size_t(i) * K + k]);
+      if (!ok) {
+        first[b] = i;
+        return;
+      }
+    }
+  });
+  const Index bad = *std::min_element(first.begin(), first.end());
+  if (first.empty() || bad == n) return;
+  std::ostringstream msg;
+  msg << "the simulation blew up at step " << steps_ << " (t = " << time() << " s): particle "
+      << store_.get(fields_.id)[bad] << " at (" << x[bad].x << ", " << x[bad].y << ", " << x[bad].z
+      << ") has velocity (" << u[bad].x << ", " << u[bad].y << ", " << u[bad].z << ") m/s";
+  if (isFinite(u[bad]) && isFinite(x[bad]))
+    msg << ", faster than the CFL limit of " << limit << " m/s (half the support radius per step)";
+  else
+    msg << " or a non-finite phase state";
+  msg << "; try a smaller time step (time.step or time.cfl)";
+  throw BlowUpError(msg.str());
+}
+
+std::size_t MixtureSolver::allocatedBytes() const {
+  return store_.allocatedBytes() + neighbors_.allocatedBytes() + walls_->allocatedBytes();
+}
+
+}  // namespace mixsph

@@ -1,0 +1,117 @@
+#pragma once
+// The dynamic non-equilibrium mixture model with WCSPH (Jiang & Lan 2021, Algorithm 1):
+// one set of particles, each carrying the volume fraction and the velocity of every phase.
+// step() is SPEC section 2, stage by stage.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "boundaries/boundary_model.hpp"
+#include "core/parallel.hpp"
+#include "kernels/cubic_spline.hpp"
+#include "mixture/solver_params.hpp"
+#include "neighbors/cell_sort.hpp"
+#include "neighbors/neighbor_list.hpp"
+#include "particles/field_store.hpp"
+#include "particles/phase_table.hpp"
+#include "transport/phase_transport.hpp"
+
+namespace mixsph {
+
+// The fluid at t = 0: positions, mixture velocities (every phase starts with it) and K
+// fractions per particle.
+struct InitialFluid {
+  std::vector<Vec3> x, u;
+  std::vector<Real> alpha;
+};
+
+// The fluid particle fields. State fields travel with the particles through the sort.
+struct FluidFields {
+  FieldId<Vec3> x;          // position (m)
+  FieldId<Real> alpha;      // alpha_k, K per particle, sum 1
+  FieldId<Vec3> uk;         // u_k, phase velocities (m/s), K per particle
+  FieldId<Vec3> u;          // mixture velocity u = sum_k alpha_k u_k (m/s)
+  FieldId<Real> rhoM;       // rest density of the mixture, sum_k alpha_k rho_k
+  FieldId<Index> id;        // stable particle id, 0..N0-1
+  // Per step (scratch):
+  FieldId<Real> rho;        // density estimate rho_i (Eq. 11)
+  FieldId<Real> p;          // pressure (Eq. 12)
+  FieldId<Real> V;          // particle volume m_i / rho_i
+  FieldId<Vec3> f;          // (F^p + F^v) / V_i
+  FieldId<Vec3> uNext;      // u^{n+1} before advection
+  FieldId<Vec3> drift;      // alpha_k u_mk, K per particle
+  FieldId<Real> alphaNext;  // alpha^{n+1}, K per particle
+};
+
+// Wall-clock milliseconds of the stages of one step (the paper's Table 1 columns).
+struct StageTimes {
+  double neighbors = 0, density = 0, momentum = 0, transport = 0, step = 0;
+  StageTimes& operator+=(const StageTimes& o) {
+    neighbors += o.neighbors; density += o.density; momentum += o.momentum;
+    transport += o.transport; step += o.step;
+    return *this;
+  }
+};
+
+class MixtureSolver {
+ public:
+  MixtureSolver(const SolverParams& params, PhaseTable phases, const InitialFluid& fluid,
+                std::unique_ptr<BoundaryModel> walls, ExecutionPolicy policy = {});
+
+  // Advances by one time step; throws BlowUpError if the state stops being finite or a
+  // particle moves more than half a support radius in a step.
+  void step();
+
+  double time() const { return double(steps_) * params_.timeStep; }
+  std::uint64_t stepCount() const { return steps_; }
+  const SolverParams& params() const { return params_; }
+  const PhaseTable& phases() const { return phases_; }
+  const FieldStore& store() const { return store_; }
+  const FluidFields& fields() const { return fields_; }
+  const BoundaryModel& walls() const { return *walls_; }
+  const NeighborList& neighbors() const { return neighbors_; }
+  const ExecutionPolicy& policy() const { return policy_; }
+  const CubicSplineKernel& kernel() const { return kernel_; }
+
+  Index particleCount() const { return store_.size(); }
+  Index initialParticleCount() const { return initialCount_; }
+  // Particles removed so far because they left the domain.
+  Index removedParticles() const { return removed_; }
+  const StageTimes& lastStepTimes() const { return times_; }
+  const TransportReport& lastTransport() const { return transportReport_; }
+  // Bytes allocated by the solver (fields, neighbour lists, sort and walls).
+  std::size_t allocatedBytes() const;
+
+  // Mutable access for scene set-up and tests (e.g. imposing a velocity).
+  FieldStore& mutableStore() { return store_; }
+
+ private:
+  void sortAndFindNeighbors();      // step 1
+  void computeDensityAndPressure(); // steps 2-3
+  void computeForces();             // step 4
+  void updateVelocities();          // steps 5-6
+  void advect();                    // step 7
+  void transportPhases();           // step 8
+  void updateFromFractions();       // step 9
+  void checkHealth() const;
+
+  SolverParams params_;
+  PhaseTable phases_;
+  ExecutionPolicy policy_;
+  CubicSplineKernel kernel_;
+  UniformGrid grid_;
+  FieldStore store_;
+  FluidFields fields_;
+  std::unique_ptr<BoundaryModel> walls_;
+  CellSort sort_;
+  NeighborList neighbors_;
+  PhaseTransport transport_;
+  TransportReport transportReport_{};
+  StageTimes times_;
+  std::uint64_t steps_ = 0;
+  Index initialCount_ = 0, removed_ = 0;
+  mutable std::vector<Index> healthScratch_;
+};
+
+}  // namespace mixsph

@@ -1,0 +1,38 @@
+#pragma once
+// Counting sort of particles by grid cell: O(n + cells), stable, so the order (and every
+// result computed from it) does not depend on the thread count. Particles outside the
+// simulation domain are sorted last and left out of the order, which removes them.
+
+#include <span>
+#include <vector>
+
+#include "core/parallel.hpp"
+#include "neighbors/uniform_grid.hpp"
+
+namespace mixsph {
+
+struct Box {
+  Vec3d lo, hi;
+  bool contains(const Vec3& x) const {
+    for (int d = 0; d < 3; ++d)
+      if (!(double(x[d]) >= lo[d] && double(x[d]) <= hi[d])) return false;  // NaN is outside
+    return true;
+  }
+};
+
+class CellSort {
+ public:
+  void sort(const ExecutionPolicy& policy, const UniformGrid& grid, const Box& domain, std::span<const Vec3> x);
+
+  // New particle i is old particle order()[i]; only particles inside the domain.
+  std::span<const Index> order() const { return {order_.data(), kept_}; }
+  Index removedCount() const { return Index(key_.size()) - kept_; }
+  // Particles of cell c are [cellStart()[c], cellStart()[c+1]) in the new order.
+  std::span<const Index> cellStart() const { return cellStart_; }
+
+ private:
+  std::vector<Index> key_, order_, cellStart_;
+  Index kept_ = 0;
+};
+
+}  // namespace mixsph

@@ -1,0 +1,126 @@
+#pragma once
+// The per-particle arrays of a particle set, in one store. Each field is a contiguous array
+// of `components` values per particle (structure of arrays at the field level; the values of
+// one particle's phases sit together). The spatial sort permutes every state field at once,
+// so a solver that adds a field never has to remember to reorder it.
+
+#include <cstddef>
+#include <cstring>
+#include <memory>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "core/parallel.hpp"
+#include "core/vec3.hpp"
+
+namespace mixsph {
+
+// State fields carry the simulation from step to step and are permuted by the sort. Scratch
+// fields are recomputed every step before they are read; the sort only resizes them.
+enum class FieldRole { State, Scratch };
+
+template <class T>
+struct FieldId {
+  std::uint32_t slot = ~0u;
+  bool valid() const { return slot != ~0u; }
+};
+
+class FieldStore {
+ public:
+  // Adds a field of `components` values of T per particle; names are unique.
+  template <class T>
+  FieldId<T> add(std::string name, Index components = 1, FieldRole role = FieldRole::State) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    auto field = std::make_unique<Field<T>>(std::move(name), components, role);
+    field->resize(size_);
+    fields_.push_back(std::move(field));
+    return FieldId<T>{std::uint32_t(fields_.size() - 1)};
+  }
+
+  template <class T>
+  std::span<T> get(FieldId<T> id) {
+    return static_cast<Field<T>&>(*fields_.at(id.slot)).span();
+  }
+  template <class T>
+  std::span<const T> get(FieldId<T> id) const {
+    return static_cast<const Field<T>&>(*fields_.at(id.slot)).span();
+  }
+  // A field looked up by name, or an invalid id (for tools that read a snapshot).
+  template <class T>
+  FieldId<T> find(const std::string& name) const {
+    for (std::uint32_t s = 0; s < fields_.size(); ++s)
+      if (fields_[s]->name() == name && dynamic_cast<const Field<T>*>(fields_[s].get())) return {s};
+    return {};
+  }
+
+  // Exchanges the contents of two fields of the same shape (double buffering).
+  template <class T>
+  void swap(FieldId<T> a, FieldId<T> b) {
+    static_cast<Field<T>&>(*fields_.at(a.slot)).data.swap(static_cast<Field<T>&>(*fields_.at(b.slot)).data);
+  }
+
+  Index size() const { return size_; }
+  void resize(Index n);
+
+  // Reorders the state fields so that new particle i is old particle order[i], keeping the
+  // first order.size() particles (a shorter order removes particles). Scratch fields are
+  // resized and left unspecified.
+  void permute(const ExecutionPolicy& policy, std::span<const Index> order);
+
+  // Bytes held per particle, all fields together, and in total (capacity, not size).
+  std::size_t bytesPerParticle() const;
+  std::size_t allocatedBytes() const;
+
+ private:
+  struct FieldBase {
+    FieldBase(std::string n, Index c, FieldRole r) : name_(std::move(n)), components(c), role(r) {}
+    virtual ~FieldBase() = default;
+    virtual void resize(Index n) = 0;
+    virtual std::size_t elementBytes() const = 0;
+    virtual std::size_t capacityBytes() const = 0;
+    virtual void gatherInto(const ExecutionPolicy&, std::span<const Index> order, std::byte* out) const = 0;
+    virtual void assignFrom(const ExecutionPolicy&, const std::byte* in, Index n) = 0;
+    const std::string& name() const { return name_; }
+    std::string name_;
+    Index components;
+    FieldRole role;
+  };
+
+  template <class T>
+  struct Field final : FieldBase {
+    using FieldBase::FieldBase;
+    std::vector<T> data;
+    std::span<T> span() { return data; }
+    std::span<const T> span() const { return data; }
+    void resize(Index n) override { data.resize(std::size_t(n) * components); }
+    std::size_t elementBytes() const override { return sizeof(T) * components; }
+    std::size_t capacityBytes() const override { return data.capacity() * sizeof(T); }
+    void gatherInto(const ExecutionPolicy& policy, std::span<const Index> order, std::byte* out) const override {
+      T* dst = reinterpret_cast<T*>(out);
+      const T* src = data.data();
+      const Index c = components;
+      forEachParticle(policy, Index(order.size()), [&](Index i) {
+        const T* s = src + std::size_t(order[i]) * c;
+        T* d = dst + std::size_t(i) * c;
+        for (Index k = 0; k < c; ++k) d[k] = s[k];
+      });
+    }
+    void assignFrom(const ExecutionPolicy& policy, const std::byte* in, Index n) override {
+      data.resize(std::size_t(n) * components);
+      const T* src = reinterpret_cast<const T*>(in);
+      T* dst = data.data();
+      const Index c = components;
+      forEachParticle(policy, n, [&](Index i) {
+        for (Index k = 0; k < c; ++k) dst[std::size_t(i) * c + k] = src[std::size_t(i) * c + k];
+      });
+    }
+  };
+
+  std::vector<std::unique_ptr<FieldBase>> fields_;
+  std::vector<std::byte> scratch_;  // shared staging buffer for permute()
+  Index size_ = 0;
+};
+
+}  // namespace mixsph

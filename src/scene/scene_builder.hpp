@@ -1,0 +1,25 @@
+#pragma once
+// From a validated scene to a solver: fluid blocks sampled on the particle lattice, walls
+// sampled with boundary particles, the boundary model created by name.
+
+#include <memory>
+#include <vector>
+
+#include "mixture/mixture_solver.hpp"
+#include "scene/scene.hpp"
+
+namespace mixsph {
+
+struct SampledScene {
+  InitialFluid fluid;
+  std::vector<Vec3> wallPoints;
+  std::vector<Index> wallOf;  // which walls[] entry each wall point belongs to
+};
+
+// Samples fluid and walls; throws InputError if a fluid block holds no particle or fluid
+// particles sit inside a wall (closer than s/2 to a boundary particle).
+SampledScene sampleScene(const Scene& scene, const std::string& where);
+
+std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string& where, ExecutionPolicy policy = {});
+
+}  // namespace mixsph

@@ -1,0 +1,213 @@
+#include "scene/scene_loader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "scene/scene_schema.hpp"
+
+namespace mixsph {
+
+using schema::Json;
+using schema::PathError;
+
+namespace {
+
+// Splits "a.b[2].c" or "a.b.2.c" into {"a", "b", "2", "c"}.
+std::vector<std::string> splitPath(const std::string& path) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : path) {
+    if (c == '.' || c == '[' || c == ']') {
+      if (!cur.empty()) parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) parts.push_back(cur);
+  return parts;
+}
+
+bool isIndex(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+std::string lineAndColumn(const std::string& text, std::size_t byte) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < std::min(byte, text.size()); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(col);
+}
+
+void check(bool ok, const std::string& path, const std::string& what) {
+  if (!ok) throw PathError(path, what);
+}
+
+bool inside(const Vec3d& lo, const Vec3d& hi, const Box& domain, double tol) {
+  for (int d = 0; d < 3; ++d)
+    if (lo[d] < domain.lo[d] - tol || hi[d] > domain.hi[d] + tol) return false;
+  return true;
+}
+
+std::string boxText(const Vec3d& lo, const Vec3d& hi) {
+  std::ostringstream s;
+  s << "[" << lo.x << ", " << lo.y << ", " << lo.z << "] to [" << hi.x << ", " << hi.y << ", " << hi.z << "]";
+  return s.str();
+}
+
+// What no single field can check: relations between values.
+void validateRelations(Scene& s) {
+  const Index K = Index(s.phases.size());
+  std::set<std::string> names;
+  for (std::size_t k = 0; k < K; ++k) {
+    const std::string p = schema::elementPath("phases", k);
+    check(!s.phases[k].name.empty(), p + ".name", "must not be empty");
+    check(names.insert(s.phases[k].name).second, p + ".name", "duplicate phase name \"" + s.phases[k].name + "\"");
+    for (int d = 0; d < 3; ++d)
+      check(s.phases[k].color[d] >= 0 && s.phases[k].color[d] <= 1, p + ".color", "components must be in [0, 1]");
+  }
+  for (int d = 0; d < 3; ++d)
+    check(s.domain.lo[d] < s.domain.hi[d], "domain", "min must be below max on every axis");
+  const double tol = 1e-9;
+  for (std::size_t b = 0; b < s.fluid.size(); ++b) {
+    const FluidBlockSpec& f = s.fluid[b];
+    const std::string p = schema::elementPath("fluid", b);
+    for (int d = 0; d < 3; ++d) check(f.min[d] < f.max[d], p, "min must be below max on every axis");
+    check(f.fractions.size() == K, p + ".fractions",
+          "must have one value per phase (" + std::to_string(K) + "), got " + std::to_string(f.fractions.size()));
+    double sum = 0;
+    for (double a : f.fractions) sum += a;
+    check(std::abs(sum - 1.0) <= 1e-6, p + ".fractions",
+          "must sum to 1, got " + schema::dump(Json(sum)));
+    check(inside(f.min, f.max, s.domain, tol), p,
+          "the region " + boxText(f.min, f.max) + " lies outside the domain " + boxText(s.domain.lo, s.domain.hi));
+    for (std::size_t o = 0; o < b; ++o) {
+      const FluidBlockSpec& g = s.fluid[o];
+      bool overlap = true;
+      for (int d = 0; d < 3; ++d) overlap = overlap && f.min[d] < g.max[d] - tol && g.min[d] < f.max[d] - tol;
+      check(!overlap, p, "overlaps " + schema::elementPath("fluid", o));
+    }
+  }
+  const std::set<std::string> faces{"-x", "+x", "-y", "+y", "-z", "+z"};
+  for (std::size_t w = 0; w < s.walls.size(); ++w) {
+    const WallSpec& wall = s.walls[w];
+    const std::string p = schema::elementPath("walls", w);
+    for (int d = 0; d < 3; ++d) check(wall.min[d] < wall.max[d], p, "min must be below max on every axis");
+    for (std::size_t f = 0; f < wall.open.size(); ++f)
+      check(faces.count(wall.open[f]) == 1, schema::elementPath(p + ".open", f),
+            "unknown face \"" + wall.open[f] + "\"; valid: -x, +x, -y, +y, -z, +z");
+    check(inside(wall.min, wall.max, s.domain, tol), p,
+          "the region " + boxText(wall.min, wall.max) + " lies outside the domain " +
+              boxText(s.domain.lo, s.domain.hi));
+  }
+  for (std::size_t f = 0; f < s.output.formats.size(); ++f)
+    check(s.output.formats[f] == "ply", schema::elementPath("output.formats", f),
+          "unknown format \"" + s.output.formats[f] + "\"; valid: ply");
+
+  // Time step.
+  check(!(s.time.step && s.time.cfl), "time", "give either `step` or `cfl`, not both");
+  SolverParams& sp = s.solver;
+  sp.domain = s.domain;
+  const double h = sp.supportRadius();
+  sp.timeStep = s.time.step ? *s.time.step : s.time.cfl.value_or(1.0) * h / sp.speedOfSound;
+  check(s.time.end >= sp.timeStep, "time.end", "must be at least one time step");
+
+  // The grid of the neighbour search must stay of a sensible size.
+  double cells = 1;
+  for (int d = 0; d < 3; ++d) cells *= (s.domain.hi[d] - s.domain.lo[d]) / h + 3;
+  check(cells < 2e9, "domain", "too large for the particle spacing (" + schema::dump(Json(cells)) + " grid cells)");
+}
+
+}  // namespace
+
+void applyOverride(Json& doc, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set " + assignment, "expected path=value, e.g. model.drag.coefficient=1");
+  const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  Json value = Json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (value.is_discarded()) value = text;
+  const auto parts = splitPath(path);
+  if (parts.empty()) throw InputError("--set " + assignment, "empty path");
+  Json* node = &doc;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    const bool last = i + 1 == parts.size();
+    if (node->is_array()) {
+      if (!isIndex(part)) throw InputError("--set " + assignment, "\"" + part + "\" is not an index of an array");
+      const std::size_t idx = std::stoul(part);
+      if (idx >= node->size())
+        throw InputError("--set " + assignment, "index " + part + " is past the end (" +
+                                                    std::to_string(node->size()) + " items)");
+      node = &(*node)[idx];
+    } else {
+      if (node->is_null()) *node = Json::object();
+      if (!node->is_object()) throw InputError("--set " + assignment, "\"" + part + "\" is inside a value, not an object");
+      node = &(*node)[part];
+    }
+    if (last) *node = value;
+  }
+}
+
+Scene readScene(const Json& doc, const std::string& where) {
+  Scene scene;
+  try {
+    sceneSchema().read(doc, scene, "");
+    validateRelations(scene);
+  } catch (const PathError& e) {
+    throw InputError(where + ": " + e.path(), e.what());
+  }
+  return scene;
+}
+
+Scene loadScene(const std::string& file, const std::vector<std::string>& overrides) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file, "cannot open the scene file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  Json doc;
+  try {
+    doc = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    std::string what = e.what();
+    const auto colon = what.find("syntax error");
+    throw InputError(file, "not valid JSON at " + lineAndColumn(text, e.byte == 0 ? 0 : e.byte - 1) + ": " +
+                               (colon == std::string::npos ? what : what.substr(colon)));
+  }
+  for (const std::string& o : overrides) applyOverride(doc, o);
+  return readScene(doc, file);
+}
+
+Json resolvedScene(const Scene& scene) { return sceneSchema().write(scene); }
+
+Json derivedValues(const Scene& scene) {
+  return {{"time_step", scene.solver.timeStep},
+          {"support_radius", scene.solver.supportRadius()},
+          {"stiffness", scene.solver.resolvedStiffness()},
+          {"steps_per_frame", stepsPerFrame(scene)},
+          {"total_steps", totalSteps(scene)}};
+}
+
+std::uint64_t stepsPerFrame(const Scene& scene) {
+  const double n = 1.0 / (scene.time.frameRate * scene.solver.timeStep);
+  return std::max<std::uint64_t>(1, std::uint64_t(std::llround(n)));
+}
+
+std::uint64_t totalSteps(const Scene& scene) {
+  const double n = scene.time.end / scene.solver.timeStep;
+  const double r = std::round(n);
+  return std::uint64_t(std::abs(n - r) < 1e-9 * std::max(1.0, n) ? r : std::ceil(n));
+}
+
+}  // namespace mixsph

@@ -1,0 +1,158 @@
+#include "scene/scene_schema.hpp"
+
+namespace mixsph {
+
+using schema::IntSpec;
+using schema::ListSpec;
+using schema::NumberSpec;
+using schema::Object;
+using schema::TextSpec;
+
+namespace {
+
+Object<Scene> buildSceneSchema() {
+  Object<Phase> phase("a phase of the mixture");
+  phase.text("name", &Phase::name, {.doc = "Name used in output columns and attributes.", .required = true})
+      .number("density", &Phase::restDensity,
+              {.unit = "kg/m^3", .doc = "Rest density rho_k.", .min = 0, .minExclusive = true, .required = true})
+      .vector3("color", &Phase::color, {.unit = "RGB in [0, 1]", .doc = "Display colour, blended by fraction in renders."});
+
+  Object<SolverParams> particles("discretisation");
+  particles
+      .number("spacing", &SolverParams::spacing,
+              {.unit = "m", .doc = "Particle spacing s; the rest volume is V0 = s^3.", .min = 0, .minExclusive = true,
+               .required = true})
+      .number("support_factor", &SolverParams::supportFactor,
+              {.unit = "", .doc = "Kernel support radius h in units of s (cubic spline, h = 2 s in the paper).",
+               .min = 1, .max = 4});
+
+  Object<DragParams> drag("inter-phase drag, Eq. 3 and 16");
+  drag.number("coefficient", &DragParams::coefficient,
+              {.unit = "1/s", .doc = "k_d of the linear drag M_k = -k_d rho_m alpha_k (u_k - u_m).", .min = 0})
+      .choice("integration", &DragParams::integration,
+              {{"explicit", DragIntegration::Explicit}, {"implicit", DragIntegration::Implicit}},
+              {.doc = "Explicit Eq. 16 (the paper's default) or backward Euler in closed form (any k_d)."});
+
+  Object<TransportParams> transport("phase transport correction, Algorithm 2");
+  transport
+      .choice("correction", &TransportParams::correction,
+              {{"lambda", TransportCorrection::Lambda},
+               {"old", TransportCorrection::OldFix},
+               {"none", TransportCorrection::None}},
+              {.doc = "`lambda`: the paper's iterative flux scaling; `old`: cancel a pair's drift flux that alone "
+                      "would go negative (Jiang et al. 2020); `none`: clamp negatives and renormalise."})
+      .integer("max_iterations", &TransportParams::maxIterations,
+               {.doc = "Lambda updates per step (the paper's max_iter).", .min = 0, .max = 100});
+
+  Object<SolverParams> model("the mixture model and its numerics");
+  model
+      .choice("type", &SolverParams::model,
+              {{"dynamic", MixtureModel::Dynamic}, {"equilibrium", MixtureModel::Equilibrium}},
+              {.doc = "`dynamic`: phase velocities tracked (Jiang & Lan 2021); `equilibrium`: local-equilibrium "
+                      "drift of the previous model (Jiang et al. 2020)."})
+      .choice("pressure", &SolverParams::pressure, {{"wcsph", PressureSolver::Wcsph}},
+              {.doc = "Pressure solver: weakly compressible SPH with the Tait equation (Eq. 12)."})
+      .choice("boundary", &SolverParams::boundary, {{"akinci", BoundaryMethod::Akinci}},
+              {.doc = "Wall model: boundary particles with Akinci volumes and pressure mirroring."})
+      .number("speed_of_sound", &SolverParams::speedOfSound,
+              {.unit = "m/s", .doc = "c_s; stiffness kappa = c_s^2 / 7 and dt = c_CFL h / c_s.", .min = 0,
+               .minExclusive = true})
+      .number("stiffness", &SolverParams::stiffness,
+              {.unit = "Pa m^3/kg", .doc = "kappa of Eq. 12; 0 derives it from the speed of sound.", .min = 0})
+      .number("viscosity", &SolverParams::viscosity,
+              {.unit = "m^2/s", .doc = "eta of the artificial viscosity (Eq. 14).", .min = 0})
+      .number("wall_viscosity", &SolverParams::wallViscosity,
+              {.unit = "m^2/s", .doc = "eta of the same viscosity against walls (wall friction); 0 = free slip.",
+               .min = 0})
+      .vector3("gravity", &SolverParams::gravity, {.unit = "m/s^2", .doc = "Gravitational acceleration g."})
+      .object("drag", &SolverParams::drag, drag, {.doc = "Inter-phase drag."})
+      .number("diffusion", &SolverParams::diffusion,
+              {.unit = "m^2/s", .doc = "C_d of the phase diffusion (Eq. 8, 18).", .min = 0})
+      .object("transport", &SolverParams::transport, transport, {.doc = "Phase transport correction."})
+      .number("separation", &SolverParams::separation,
+              {.unit = "s", .doc = "C_m of the equilibrium model's drift (0.05 in the paper's comparison).", .min = 0})
+      .number("phase_threshold", &SolverParams::phaseThreshold,
+              {.unit = "", .doc = "A phase whose fraction is below this carries the mixture velocity (no drift).",
+               .min = 0, .max = 0.01})
+      .number("epsilon", &SolverParams::epsilon,
+              {.unit = "", .doc = "Regulariser eps of Eq. 14 and 18 (times h^2).", .min = 0, .max = 1,
+               .minExclusive = true});
+
+  Object<TimeSpec> time("time stepping and output rate");
+  time.number("step", &TimeSpec::step,
+              {.unit = "s", .doc = "Time step dt. Give this or `cfl`, not both.", .min = 0, .minExclusive = true})
+      .number("cfl", &TimeSpec::cfl,
+              {.unit = "", .doc = "c_CFL with dt = c_CFL h / c_s (the paper uses 0.5 to 2). Used when `step` is unset; "
+                                  "1 if neither is given.",
+               .min = 0, .max = 4, .minExclusive = true})
+      .number("end", &TimeSpec::end, {.unit = "s", .doc = "Simulated time to reach.", .min = 0, .minExclusive = true})
+      .number("frame_rate", &TimeSpec::frameRate,
+              {.unit = "1/s", .doc = "Frames written per simulated second (the paper: 400 steps a frame).", .min = 0,
+               .minExclusive = true});
+
+  Object<Box> domain("simulation domain");
+  domain.vector3("min", &Box::lo, {.unit = "m", .doc = "Lower corner.", .required = true})
+      .vector3("max", &Box::hi, {.unit = "m", .doc = "Upper corner. Fluid farther than the support radius outside the domain is removed.",
+                                 .required = true});
+
+  Object<FluidBlockSpec> box("a box of fluid");
+  box.vector3("min", &FluidBlockSpec::min, {.unit = "m", .doc = "Lower corner.", .required = true})
+      .vector3("max", &FluidBlockSpec::max, {.unit = "m", .doc = "Upper corner.", .required = true})
+      .numbers("fractions", &FluidBlockSpec::fractions,
+               {.doc = "Volume fraction of each phase, in the order of `phases`; they sum to 1.", .minItems = 1,
+                .min = 0, .max = 1, .required = true})
+      .vector3("velocity", &FluidBlockSpec::velocity, {.unit = "m/s", .doc = "Initial velocity of every phase."});
+
+  Object<WallSpec> tank("a container: a hollow box holding fluid inside");
+  tank.vector3("min", &WallSpec::min, {.unit = "m", .doc = "Lower corner of the inside.", .required = true})
+      .vector3("max", &WallSpec::max, {.unit = "m", .doc = "Upper corner of the inside.", .required = true})
+      .strings("open", &WallSpec::open,
+               {.doc = "Faces left open, from `-x`, `+x`, `-y`, `+y`, `-z`, `+z` (default: an open top)."})
+      .integer("layers", &WallSpec::layers, {.doc = "Layers of boundary particles.", .min = 1, .max = 4});
+  Object<WallSpec> solid("a solid box the fluid flows around");
+  solid.vector3("min", &WallSpec::min, {.unit = "m", .doc = "Lower corner.", .required = true})
+      .vector3("max", &WallSpec::max, {.unit = "m", .doc = "Upper corner.", .required = true})
+      .integer("layers", &WallSpec::layers, {.doc = "Layers of boundary particles.", .min = 1, .max = 4});
+
+  Object<OutputSpec> output("what a run writes");
+  output.strings("formats", &OutputSpec::formats, {.doc = "Frame formats: `ply`."});
+
+  Object<Scene> scene("a mixsph scene");
+  scene.text("name", &Scene::name, {.doc = "Name of the scene, recorded in the outputs.", .required = true})
+      .text("description", &Scene::description, {.doc = "What the scene shows."})
+      .list("phases", &Scene::phases, phase,
+            {.doc = "The phases, K >= 2 (at most 16).", .minItems = 2, .maxItems = 16, .required = true})
+      .object("particles", &Scene::solver, particles, {.doc = "Discretisation.", .required = true})
+      .object("time", &Scene::time, time, {.doc = "Time stepping."})
+      .object("model", &Scene::solver, model, {.doc = "Mixture model and numerics."})
+      .object("domain", &Scene::domain, domain, {.doc = "Simulation domain.", .required = true})
+      .taggedList("fluid", &Scene::fluid, &FluidBlockSpec::type, {{"box", box}},
+                  {.doc = "Fluid regions.", .minItems = 1, .required = true})
+      .taggedList("walls", &Scene::walls, &WallSpec::type, {{"tank", tank}, {"solid_box", solid}},
+                  {.doc = "Walls sampled with boundary particles."})
+      .object("output", &Scene::output, output, {.doc = "Output."});
+  return scene;
+}
+
+}  // namespace
+
+const schema::Object<Scene>& sceneSchema() {
+  static const Object<Scene> schema = buildSceneSchema();
+  return schema;
+}
+
+std::string sceneReferenceMarkdown() {
+  std::vector<schema::SectionDoc> sections;
+  sceneSchema().document(sections, "");
+  const std::string preamble =
+      "# Scene file reference\n\n"
+      "Generated by `mixsph scene-reference` from the one description of the format in\n"
+      "`src/scene/scene_schema.cpp`; a test keeps this page equal to it. A scene is a JSON object;\n"
+      "unknown keys are errors. Units are SI. Any value can be overridden on the command line with\n"
+      "`--set path=value`, e.g. `--set model.drag.integration=implicit` or `--set phases[0].density=800`\n"
+      "(the value is read as JSON when it parses as JSON, as a string otherwise).\n\n"
+      "Coordinates: y is up in the shipped scenes (gravity (0, -9.81, 0)); a tank's default open face is `+y`.\n";
+  return schema::renderReference(sections, preamble);
+}
+
+}  // namespace mixsph

@@ -1,0 +1,84 @@
+#include "transport/phase_transport.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "transport/lambda_correction.hpp"
+#include "transport/old_fix.hpp"
+
+namespace mixsph {
+
+namespace {
+
+// "no fix": the fluxes as they are; the clamp afterwards is the only safeguard.
+class NoCorrection final : public TransportScheme {
+ public:
+  void predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
+               TransportReport&) override {
+    predictUnscaled(policy, in, alphaNext);
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<TransportScheme> makeTransportScheme(const TransportParams& params) {
+  switch (params.correction) {
+    case TransportCorrection::Lambda: return std::make_unique<LambdaCorrection>(params.maxIterations);
+    case TransportCorrection::OldFix: return std::make_unique<OldFixCorrection>();
+    case TransportCorrection::None: return std::make_unique<NoCorrection>();
+  }
+  return nullptr;
+}
+
+void predictUnscaled(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext) {
+  const Index K = in.phases;
+  forEachParticle(policy, Index(in.x.size()), [&](Index i) {
+    predictParticle(in, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K]);
+  });
+}
+
+TransportReport PhaseTransport::transport(const ExecutionPolicy& policy, const TransportInputs& in,
+                                          std::span<Real> alphaNext) {
+  TransportReport report;
+  scheme_->predict(policy, in, alphaNext, report);
+  clampAndNormalize(policy, in.phases, alphaNext, report);
+  return report;
+}
+
+void PhaseTransport::clampAndNormalize(const ExecutionPolicy& policy, Index phases, std::span<Real> alpha,
+                                       TransportReport& report) {
+  const Index K = phases;
+  const Index n = Index(alpha.size() / K);
+  const bool clampAboveOne = scheme_->clampsAboveOne();
+  // Min and counts do not depend on the order of combination, so neither on the threads.
+  partials_.resize(blockCount(n));
+  auto& partials = partials_;
+  forEachBlock(policy, n, [&](Index begin, Index end, Index b) {
+    Partial part;
+    std::fill_n(part.minAlpha, K, std::numeric_limits<Real>::max());
+    for (Index i = begin; i < end; ++i) {
+      Real* a = &alpha[std::size_t(i) * K];
+      Real sum = 0;
+      bool negative = false;
+      for (Index k = 0; k < K; ++k) {
+        part.minAlpha[k] = std::min(part.minAlpha[k], a[k]);
+        negative |= a[k] < Real(0);
+        a[k] = std::max(a[k], Real(0));
+        if (clampAboveOne) a[k] = std::min(a[k], Real(1));
+        sum += a[k];
+      }
+      part.negative += negative ? 1 : 0;
+      const Real inv = Real(1) / sum;
+      for (Index k = 0; k < K; ++k) a[k] *= inv;
+    }
+    partials[b] = part;
+  });
+  std::fill_n(report.minPredicted, K, std::numeric_limits<Real>::max());
+  report.negativeParticles = 0;
+  for (const Partial& part : partials) {
+    for (Index k = 0; k < K; ++k) report.minPredicted[k] = std::min(report.minPredicted[k], part.minAlpha[k]);
+    report.negativeParticles += part.negative;
+  }
+}
+
+}  // namespace mixsph

@@ -1,0 +1,140 @@
+// Neighbour search: the cell sort and the CSR lists against brute force.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include "neighbors/cell_sort.hpp"
+#include "neighbors/neighbor_list.hpp"
+
+using namespace mixsph;
+
+namespace {
+
+struct SortedSet {
+  std::vector<Vec3> x;
+  std::vector<Index> id;  // original index of each sorted particle
+  std::vector<Index> cellStart;
+};
+
+SortedSet sortByCell(const UniformGrid& grid, const Box& domain, const std::vector<Vec3>& points) {
+  CellSort sort;
+  sort.sort({}, grid, domain, points);
+  SortedSet s;
+  for (Index i : sort.order()) {
+    s.x.push_back(points[i]);
+    s.id.push_back(i);
+  }
+  s.cellStart.assign(sort.cellStart().begin(), sort.cellStart().end());
+  return s;
+}
+
+// Pairs (id_i, id_j) with |x_i - x_j| < h, i != j.
+std::set<std::pair<Index, Index>> bruteForce(const std::vector<Vec3>& x, Real h) {
+  std::set<std::pair<Index, Index>> pairs;
+  for (Index i = 0; i < x.size(); ++i)
+    for (Index j = 0; j < x.size(); ++j)
+      if (i != j && squaredNorm(x[i] - x[j]) < h * h) pairs.insert({i, j});
+  return pairs;
+}
+
+std::set<std::pair<Index, Index>> fromList(const NeighborList& list, const std::vector<Index>& id) {
+  std::set<std::pair<Index, Index>> pairs;
+  for (Index i = 0; i < list.size(); ++i)
+    for (Index j : list[i]) pairs.insert({id[i], id[j]});
+  return pairs;
+}
+
+}  // namespace
+
+TEST(CellSort, OrdersByCellStablyAndRemovesParticlesOutsideTheDomain) {
+  const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(1, 1, 1), 0.25);
+  const Box domain{{0, 0, 0}, {1, 1, 1}};
+  const std::vector<Vec3> x{{0.9f, 0.1f, 0.1f}, {0.1f, 0.1f, 0.1f}, {2.f, 0.f, 0.f},
+                            {0.15f, 0.12f, 0.1f}, {0.5f, 0.5f, 0.5f}, {-0.1f, 0.5f, 0.5f}};
+  CellSort sort;
+  sort.sort({}, grid, domain, x);
+  EXPECT_EQ(sort.removedCount(), 2u);
+  const std::vector<Index> expected{1, 3, 0, 4};  // cell 0 (stable: 1 before 3), cell 3, cell 42
+  EXPECT_EQ(std::vector<Index>(sort.order().begin(), sort.order().end()), expected);
+  EXPECT_EQ(sort.cellStart()[0], 0u);
+  EXPECT_EQ(sort.cellStart()[1], 2u);
+  EXPECT_EQ(sort.cellStart()[grid.cellCount()], 4u);
+}
+
+TEST(NeighborList, EqualsBruteForceOnRandomParticles) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.f, 0.3f);
+  std::vector<Vec3> x(3000);
+  for (Vec3& p : x) p = {u(rng), u(rng), u(rng)};
+  const Real h = 0.04f;
+  const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(0.3, 0.3, 0.3), h);
+  const SortedSet s = sortByCell(grid, Box{{0, 0, 0}, {0.3, 0.3, 0.3}}, x);
+  NeighborList list;
+  list.build({}, grid, h, s.x, s.x, s.cellStart, true);
+  const auto expected = bruteForce(x, h);
+  EXPECT_EQ(fromList(list, s.id), expected);
+  EXPECT_GT(expected.size(), 10000u);
+  // Each list is in increasing index order (neighbours are visited in memory order).
+  for (Index i = 0; i < list.size(); ++i) EXPECT_TRUE(std::is_sorted(list[i].begin(), list[i].end()));
+}
+
+TEST(NeighborList, FindsPairsAcrossCellFacesAndAtTheDomainEdges) {
+  // A lattice whose points sit exactly on cell faces and on the domain's faces and corners.
+  const Real h = 0.1f;
+  std::vector<Vec3> x;
+  for (int i = 0; i <= 10; ++i)
+    for (int j = 0; j <= 10; ++j)
+      for (int k = 0; k <= 2; ++k) x.push_back({Real(0.05 * i), Real(0.05 * j), Real(0.05 * k)});
+  const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(0.5, 0.5, 0.1), h);
+  // (The domain test is in double; 0.05f * 2 is a little above 0.1.)
+  const SortedSet s = sortByCell(grid, Box{{0, 0, 0}, {0.5 + 1e-6, 0.5 + 1e-6, 0.1 + 1e-6}}, x);
+  ASSERT_EQ(s.x.size(), x.size());
+  NeighborList list;
+  list.build({}, grid, Real(0.0999), s.x, s.x, s.cellStart, true);
+  EXPECT_EQ(fromList(list, s.id), bruteForce(x, Real(0.0999)));
+}
+
+TEST(NeighborList, IsUnchangedBySortingAgain) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.f, 0.2f);
+  std::vector<Vec3> x(2000);
+  for (Vec3& p : x) p = {u(rng), u(rng), u(rng)};
+  const Real h = 0.03f;
+  const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(0.2, 0.2, 0.2), h);
+  const Box domain{{0, 0, 0}, {0.2, 0.2, 0.2}};
+  const SortedSet once = sortByCell(grid, domain, x);
+  const SortedSet twice = sortByCell(grid, domain, once.x);
+  EXPECT_EQ(once.x.size(), twice.x.size());
+  // Sorting sorted particles is the identity.
+  for (Index i = 0; i < twice.id.size(); ++i) EXPECT_EQ(twice.id[i], i);
+  NeighborList a;
+  a.build({}, grid, h, once.x, once.x, once.cellStart, true);
+  NeighborList b;
+  std::vector<Index> ids(twice.id.size());
+  for (Index i = 0; i < ids.size(); ++i) ids[i] = once.id[twice.id[i]];
+  b.build({}, grid, h, twice.x, twice.x, twice.cellStart, true);
+  EXPECT_EQ(fromList(a, once.id), fromList(b, ids));
+}
+
+TEST(NeighborList, QueriesAgainstADifferentSet) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.f, 0.2f);
+  std::vector<Vec3> targets(1500), query(500);
+  for (Vec3& p : targets) p = {u(rng), u(rng), u(rng)};
+  for (Vec3& p : query) p = {u(rng), u(rng), u(rng)};
+  const Real h = 0.025f;
+  const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(0.2, 0.2, 0.2), h);
+  const SortedSet t = sortByCell(grid, Box{{0, 0, 0}, {0.2, 0.2, 0.2}}, targets);
+  NeighborList list;
+  list.build({}, grid, h, query, t.x, t.cellStart, false);
+  for (Index i = 0; i < query.size(); ++i) {
+    std::set<Index> expected, found;
+    for (Index j = 0; j < targets.size(); ++j)
+      if (squaredNorm(query[i] - targets[j]) < h * h) expected.insert(j);
+    for (Index j : list[i]) found.insert(t.id[j]);
+    EXPECT_EQ(found, expected) << "query " << i;
+  }
+}
