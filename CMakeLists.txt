@@ -37,6 +37,8 @@ if(MIXSPH_SANITIZE)
   target_compile_options(mixsph_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(mixsph_options INTERFACE -fsanitize=address,undefined)
 endif()
+# sqrt without errno: lets the compiler emit the bare instruction in the neighbour loops.
+target_compile_options(mixsph_options INTERFACE -fno-math-errno)
 target_link_libraries(mixsph_options INTERFACE OpenMP::OpenMP_CXX)
 target_include_directories(mixsph_options INTERFACE ${PROJECT_SOURCE_DIR}/src)
 

@@ -1,5 +1,7 @@
 #include "boundaries/akinci_boundary.hpp"
 
+#include <algorithm>
+
 namespace mixsph {
 
 void AkinciBoundary::prepare(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
@@ -13,8 +15,9 @@ void AkinciBoundary::findNeighbors(const ExecutionPolicy& policy, const UniformG
                    /*excludeSelf=*/false);
 }
 
-void AkinciBoundary::addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernel,
+void AkinciBoundary::addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef,
                                 std::span<const Vec3> x, std::span<Real> ratio) const {
+  const CubicSplineKernel kernel = kernelRef;  // a local copy stays in registers
   const auto xb = particles_.positions();
   const auto Vb = particles_.volumes();
   forEachParticle(policy, Index(x.size()), [&](Index i) {
@@ -26,8 +29,9 @@ void AkinciBoundary::addDensity(const ExecutionPolicy& policy, const CubicSpline
   });
 }
 
-void AkinciBoundary::addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
+void AkinciBoundary::addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, const ForceInputs& in,
                                std::span<Vec3> f) const {
+  const CubicSplineKernel kernel = kernelRef;
   const auto xb = particles_.positions();
   const auto vb = particles_.velocities();
   const auto Vb = particles_.volumes();
@@ -35,14 +39,14 @@ void AkinciBoundary::addForces(const ExecutionPolicy& policy, const CubicSplineK
     const auto nb = neighbors_[i];
     if (nb.empty()) return;
     const Vec3 xi = in.x[i], ui = in.u[i];
-    const Real twoP = Real(2) * in.p[i];
     Vec3 fi{};
     for (Index b : nb) {
       const Vec3 x_ib = xi - xb[b];
       const Real r2 = squaredNorm(x_ib);
       const Vec3 gradW = kernel.gradW(x_ib, std::sqrt(r2));
       // Pressure mirrored into the wall, per unit volume of i: - 2 V_b p_i grad W_ib.
-      fi -= gradW * (twoP * Vb[b]);
+      const Real pb = std::max(Real(0), in.p[i] + in.rho[i] * dot(in.gravity, xb[b] - xi));
+      fi -= gradW * ((in.p[i] + pb) * Vb[b]);
       const Real ux = dot(ui - vb[b], x_ib);
       if (in.wallViscosity > 0 && ux < Real(0)) {
         // Eq. 14 with rho_j = rho_i and m_j = rho_m,i V_b; times rho_i for "per unit volume".

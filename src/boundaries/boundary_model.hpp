@@ -32,6 +32,7 @@ class BoundaryModel {
     std::span<const Vec3> x, u;
     std::span<const Real> rho, p, rhoM;
     Real wallViscosity = 0, epsH2 = 0;
+    Vec3 gravity{};
   };
   virtual void addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
                          std::span<Vec3> f) const = 0;

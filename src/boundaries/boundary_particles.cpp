@@ -21,24 +21,32 @@ void BoundaryParticles::prepare(const ExecutionPolicy& policy, const UniformGrid
   const Box everywhere{Vec3d(-1e300, -1e300, -1e300), Vec3d(1e300, 1e300, 1e300)};
   sort.sort(policy, grid, everywhere, x_);
   std::vector<Vec3> x(x_.size()), v(v_.size());
+  std::vector<Real> volume(volume_.size());
   const auto order = sort.order();
   for (Index i = 0; i < order.size(); ++i) {
     x[i] = x_[order[i]];
     v[i] = v_[order[i]];
+    volume[i] = volume_[order[i]];
   }
   x_.swap(x);
   v_.swap(v);
+  volume_.swap(volume);
   cellStart_.assign(sort.cellStart().begin(), sort.cellStart().end());
 
+  bool akinci = false;
+  for (Real V : volume_) akinci |= V == WallSamples::kAkinciVolume;
+  if (!akinci) return;
   NeighborList neighbors;
   neighbors.build(policy, grid, kernel.supportRadius(), x_, x_, cellStart_, /*excludeSelf=*/false);
-  volume_.resize(x_.size());
   const Real gamma = flatWallGamma(kernel, spacing);
+  std::vector<Real> computed(volume_.size());
   forEachParticle(policy, size(), [&](Index b) {
     Real sum = 0;
     for (Index c : neighbors[b]) sum += kernel.W(norm(x_[b] - x_[c]));
-    volume_[b] = gamma / sum;
+    computed[b] = gamma / sum;
   });
+  for (Index b = 0; b < size(); ++b)
+    if (volume_[b] == WallSamples::kAkinciVolume) volume_[b] = computed[b];
 }
 
 }  // namespace mixsph

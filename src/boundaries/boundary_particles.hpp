@@ -1,11 +1,18 @@
 #pragma once
-// Solid walls sampled with boundary particles (Akinci et al. 2012, "Versatile rigid-fluid
-// coupling for incompressible SPH"). Each boundary particle b has the volume
-// V_b = gamma / sum_b' W_bb' over its boundary neighbours (itself included), which corrects for
-// uneven sampling at edges and corners. Akinci's gamma = 1 makes a flat single-layer wall
-// 6% too dense for fluid resting on the lattice beside it (with h = 2 s), which WCSPH turns
-// into a burst of pressure; gamma = s^3 sum_{flat lattice} W (about 0.7, the factor Band et
-// al. 2018 report) makes a flat wall continue the fluid lattice exactly, V_b = s^3.
+// Solid walls sampled with boundary particles (SPEC section 4). Each boundary particle b has
+// a volume V_b by which it stands in for the fluid that is missing beyond the wall:
+//
+// - Walls sampled on the fluid's own lattice (tanks, boxes: shells of lattice cells beside the
+//   fluid region) continue that lattice, so V_b is the volume of the particle's lattice cell.
+//   Fluid resting on the lattice then has exactly the rest density, at faces, edges and
+//   corners alike.
+// - Walls sampled on a surface (later: meshes, curved primitives) get Akinci et al.'s (2012)
+//   volume V_b = gamma / sum_b' W_bb' over all boundary neighbours (itself included), which
+//   corrects for uneven sampling. Akinci's gamma = 1 makes a flat single layer 6% too dense
+//   for fluid beside it (h = 2 s), which WCSPH turns into a burst of pressure; gamma =
+//   s^3 sum_{flat lattice} W (about 0.7, the factor Band et al. 2018 report) makes a flat
+//   layer of spacing s stand in exactly.
+//
 // Boundary particles carry no phases.
 
 #include <span>
@@ -17,10 +24,23 @@
 
 namespace mixsph {
 
+// Samples of walls: positions and, for lattice samplings, their volumes (kAkinciVolume
+// where the volume is to be computed from the sampling density).
+struct WallSamples {
+  static constexpr Real kAkinciVolume = Real(-1);
+  std::vector<Vec3> x;
+  std::vector<Real> volume;
+  void append(const WallSamples& o) {
+    x.insert(x.end(), o.x.begin(), o.x.end());
+    volume.insert(volume.end(), o.volume.begin(), o.volume.end());
+  }
+};
+
 class BoundaryParticles {
  public:
   BoundaryParticles() = default;
-  explicit BoundaryParticles(std::vector<Vec3> x) : x_(std::move(x)), v_(x_.size()) {}
+  explicit BoundaryParticles(WallSamples samples)
+      : x_(std::move(samples.x)), v_(x_.size()), volume_(std::move(samples.volume)) {}
 
   Index size() const { return Index(x_.size()); }
   std::span<const Vec3> positions() const { return x_; }
@@ -28,8 +48,8 @@ class BoundaryParticles {
   std::span<const Real> volumes() const { return volume_; }
   std::span<const Index> cellStart() const { return cellStart_; }
 
-  // Sorts the particles by cell of `grid` and computes their volumes for fluid spacing s.
-  // Called once for static walls; the grid is the one the fluid is searched with.
+  // Sorts the particles by cell of `grid` (the grid the fluid is searched with) and computes
+  // the Akinci volumes for fluid spacing s. Called once for static walls.
   void prepare(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel, Real spacing);
 
   // gamma for spacing s: s^3 times the kernel summed over a flat square lattice of spacing s.

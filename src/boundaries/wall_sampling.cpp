@@ -21,14 +21,15 @@ bool isOpen(const std::vector<BoxFace>& open, BoxFace f) {
 
 }  // namespace
 
-std::vector<Vec3> sampleContainer(const Vec3d& lo, const Vec3d& hi, double spacing, int layers,
+WallSamples sampleContainer(const Vec3d& lo, const Vec3d& hi, double spacing, int layers,
                                   const std::vector<BoxFace>& open) {
   std::array<int, 3> n;
   Vec3d step;
   lattice(lo, hi, spacing, n, step);
   const BoxFace minus[3] = {BoxFace::MinusX, BoxFace::MinusY, BoxFace::MinusZ};
   const BoxFace plus[3] = {BoxFace::PlusX, BoxFace::PlusY, BoxFace::PlusZ};
-  std::vector<Vec3> points;
+  WallSamples points;
+  const Real cell = Real(step.x * step.y * step.z);
   for (int k = -layers; k < n[2] + layers; ++k)
     for (int j = -layers; j < n[1] + layers; ++j)
       for (int i = -layers; i < n[0] + layers; ++i) {
@@ -40,24 +41,27 @@ std::vector<Vec3> sampleContainer(const Vec3d& lo, const Vec3d& hi, double spaci
           inOpening |= (below && isOpen(open, minus[d])) || (above && isOpen(open, plus[d]));
         }
         if (!inWall || inOpening) continue;
-        points.emplace_back(Real(lo.x + (i + 0.5) * step.x), Real(lo.y + (j + 0.5) * step.y),
-                            Real(lo.z + (k + 0.5) * step.z));
+        points.x.emplace_back(Real(lo.x + (i + 0.5) * step.x), Real(lo.y + (j + 0.5) * step.y),
+                              Real(lo.z + (k + 0.5) * step.z));
+        points.volume.push_back(cell);
       }
   return points;
 }
 
-std::vector<Vec3> sampleSolidBox(const Vec3d& lo, const Vec3d& hi, double spacing, int layers) {
+WallSamples sampleSolidBox(const Vec3d& lo, const Vec3d& hi, double spacing, int layers) {
   std::array<int, 3> n;
   Vec3d step;
   lattice(lo, hi, spacing, n, step);
-  std::vector<Vec3> points;
+  WallSamples points;
+  const Real cell = Real(step.x * step.y * step.z);
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i) {
         const int depth = std::min({i, n[0] - 1 - i, j, n[1] - 1 - j, k, n[2] - 1 - k});
         if (depth >= layers) continue;
-        points.emplace_back(Real(lo.x + (i + 0.5) * step.x), Real(lo.y + (j + 0.5) * step.y),
-                            Real(lo.z + (k + 0.5) * step.z));
+        points.x.emplace_back(Real(lo.x + (i + 0.5) * step.x), Real(lo.y + (j + 0.5) * step.y),
+                              Real(lo.z + (k + 0.5) * step.z));
+        points.volume.push_back(cell);
       }
   return points;
 }

@@ -6,6 +6,7 @@
 #include <array>
 #include <vector>
 
+#include "boundaries/boundary_particles.hpp"
 #include "core/vec3.hpp"
 
 namespace mixsph {
@@ -14,11 +15,12 @@ namespace mixsph {
 enum class BoxFace { MinusX, PlusX, MinusY, PlusY, MinusZ, PlusZ };
 
 // A hollow box whose inside [lo, hi] holds the fluid; the faces in `open` are left out.
-std::vector<Vec3> sampleContainer(const Vec3d& lo, const Vec3d& hi, double spacing, int layers,
+// Lattice samples: each carries the volume of its lattice cell.
+WallSamples sampleContainer(const Vec3d& lo, const Vec3d& hi, double spacing, int layers,
                                   const std::vector<BoxFace>& open);
 
 // A solid box [lo, hi] that fluid flows around: the outer `layers` layers of its inside.
-std::vector<Vec3> sampleSolidBox(const Vec3d& lo, const Vec3d& hi, double spacing, int layers);
+WallSamples sampleSolidBox(const Vec3d& lo, const Vec3d& hi, double spacing, int layers);
 
 // Fluid lattice points filling [lo, hi]: lo + (i + 1/2) s per axis, as many as fit.
 std::vector<Vec3> sampleFluidBox(const Vec3d& lo, const Vec3d& hi, double spacing);

@@ -6,6 +6,7 @@
 // A value type: construct it with the support radius h (metres, > 0) and pass it to the
 // stages that need it. Gradients are taken with respect to x_i of W(x_i - x_j).
 
+#include <cmath>
 #include <numbers>
 
 #include "core/vec3.hpp"
@@ -19,44 +20,39 @@ class CubicSplineKernel {
         h2_(h * h),
         invH_(Real(1) / h),
         k_(Real(8.0 / (std::numbers::pi * double(h) * h * h))),
-        l_(Real(48.0 / (std::numbers::pi * double(h) * h * h))) {}
+        minR_(Real(1e-6) * h) {}
 
   Real supportRadius() const { return h_; }
   Real supportRadius2() const { return h2_; }
 
+  // Both pieces in one branch-free expression: W = k (2 (1-q)+^3 - 8 (1/2-q)+^3) with
+  // (x)+ = max(x, 0), which is the piecewise definition above on every interval. Neighbours
+  // fall on both sides of q = 1/2 at random; a mispredicted branch would cost more. (x)+ is
+  // written (x + |x|) / 2, exact in floating point, because compilers turn max(x, 0)
+  // followed by x^3 back into a branch.
   Real W(Real r) const {
     const Real q = r * invH_;
-    if (q <= Real(0.5)) return k_ * (Real(6) * q * q * (q - Real(1)) + Real(1));
-    if (q < Real(1)) {
-      const Real a = Real(1) - q;
-      return k_ * Real(2) * a * a * a;
-    }
-    return Real(0);
+    const Real a = positivePart(Real(1) - q), b = positivePart(Real(0.5) - q);
+    return k_ * (Real(2) * a * a * a - Real(8) * b * b * b);
   }
   Real W0() const { return k_; }
 
-  // dW/dr divided by r, so that grad W = x_ij * dWdrOverR(r). Finite at r = 0 would need a
-  // limit; callers never pass r = 0 (a particle is not its own neighbour), and two distinct
-  // particles at the same position get a zero gradient.
+  // dW/dr divided by r, so that grad W = x_ij * gradFactor(r); dW/dq = k (24 (1/2-q)+^2 -
+  // 6 (1-q)+^2). Zero at r = 0 (where dW/dq = 0) and for r >= h.
   Real gradFactor(Real r) const {
     const Real q = r * invH_;
-    if (r <= Real(0) || q >= Real(1)) return Real(0);
-    Real dWdq;
-    if (q <= Real(0.5)) {
-      dWdq = l_ * q * (Real(3) * q - Real(2));
-    } else {
-      const Real a = Real(1) - q;
-      dWdq = -l_ * a * a;
-    }
-    // dW/dr = dWdq / h, and grad W = dW/dr * x_ij / r.
-    return dWdq * invH_ / r;
+    const Real a = positivePart(Real(1) - q), b = positivePart(Real(0.5) - q);
+    const Real dWdq = k_ * (Real(24) * b * b - Real(6) * a * a);
+    return dWdq * invH_ / (minR_ + positivePart(r - minR_));  // r, kept away from 0
   }
 
   Vec3 gradW(const Vec3& x_ij, Real r) const { return x_ij * gradFactor(r); }
   Vec3 gradW(const Vec3& x_ij) const { return gradW(x_ij, norm(x_ij)); }
 
  private:
-  Real h_, h2_, invH_, k_, l_;
+  static Real positivePart(Real x) { return Real(0.5) * (x + std::abs(x)); }
+
+  Real h_, h2_, invH_, k_, minR_;
 };
 
 }  // namespace mixsph

@@ -2,8 +2,9 @@
 
 namespace mixsph {
 
-void computeDensityRatio(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, Real V0,
+void computeDensityRatio(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, Real V0,
                          const NeighborList& neighbors, std::span<const Vec3> x, std::span<Real> ratio) {
+  const CubicSplineKernel kernel = kernelRef;  // a local copy stays in registers
   forEachParticle(policy, Index(x.size()), [&](Index i) {
     const Vec3 xi = x[i];
     Real sum = kernel.W0();

@@ -139,7 +139,8 @@ void MixtureSolver::computeForces() {
   computePairForces(policy_, kernel_, c, neighbors_, s.get(fields_.x), s.get(fields_.u), s.get(fields_.rho),
                     s.get(fields_.p), s.get(fields_.V), s.get(fields_.rhoM), f);
   BoundaryModel::ForceInputs in{s.get(fields_.x), s.get(fields_.u),  s.get(fields_.rho),
-                                s.get(fields_.p), s.get(fields_.rhoM), Real(params_.wallViscosity), epsH2};
+                                s.get(fields_.p), s.get(fields_.rhoM), Real(params_.wallViscosity), epsH2,
+                                Vec3(params_.gravity)};
   walls_->addForces(policy_, kernel_, in, f);
 }
 

@@ -3,6 +3,7 @@
 
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/vec3.hpp"
@@ -11,6 +12,23 @@ namespace mixsph {
 
 // The most phases a scene may have; per-particle scratch arrays are sized by it.
 inline constexpr Index kMaxPhases = 16;
+
+// The hot loops run over the phases of each neighbour; with the count known at compile time
+// they unroll into straight-line code. dispatchPhaseCount(K, fn) calls fn with
+// std::integral_constant<Index, K> for K = 2 and 3 (the common cases) and with 0 otherwise;
+// phaseCount<KC>(K) is then the count to loop to.
+template <class Fn>
+decltype(auto) dispatchPhaseCount(Index K, Fn&& fn) {
+  switch (K) {
+    case 2: return fn(std::integral_constant<Index, 2>{});
+    case 3: return fn(std::integral_constant<Index, 3>{});
+    default: return fn(std::integral_constant<Index, 0>{});
+  }
+}
+template <Index KC>
+constexpr Index phaseCount(Index K) {
+  return KC ? KC : K;
+}
 
 struct Phase {
   std::string name;

@@ -27,21 +27,21 @@ std::vector<BoxFace> parseFaces(const std::vector<std::string>& names) {
 // Fluid particles closer than s/2 to a wall particle would start inside the wall.
 void checkClearOfWalls(const SampledScene& s, const Scene& scene, const std::vector<Index>& blockOf,
                        const std::string& where) {
-  if (s.wallPoints.empty() || s.fluid.x.empty()) return;
+  if (s.walls.x.empty() || s.fluid.x.empty()) return;
   const double spacing = scene.solver.spacing;
   Vec3d lo = scene.domain.lo, hi = scene.domain.hi;
-  for (const Vec3& p : s.wallPoints) {
+  for (const Vec3& p : s.walls.x) {
     lo = cwiseMin(lo, Vec3d(p));
     hi = cwiseMax(hi, Vec3d(p));
   }
   const ExecutionPolicy policy;
   const UniformGrid grid(lo - Vec3d(spacing, spacing, spacing), hi + Vec3d(spacing, spacing, spacing), spacing);
   CellSort sort;
-  sort.sort(policy, grid, Box{lo - Vec3d(1, 1, 1), hi + Vec3d(1, 1, 1)}, s.wallPoints);
+  sort.sort(policy, grid, Box{lo - Vec3d(1, 1, 1), hi + Vec3d(1, 1, 1)}, s.walls.x);
   std::vector<Vec3> sorted;
   std::vector<Index> wallOf;
   for (Index i : sort.order()) {
-    sorted.push_back(s.wallPoints[i]);
+    sorted.push_back(s.walls.x[i]);
     wallOf.push_back(s.wallOf[i]);
   }
   NeighborList close;
@@ -75,11 +75,11 @@ SampledScene sampleScene(const Scene& scene, const std::string& where) {
   }
   for (std::size_t w = 0; w < scene.walls.size(); ++w) {
     const WallSpec& wall = scene.walls[w];
-    std::vector<Vec3> points = wall.type == "tank"
-                                   ? sampleContainer(wall.min, wall.max, spacing, wall.layers, parseFaces(wall.open))
-                                   : sampleSolidBox(wall.min, wall.max, spacing, wall.layers);
-    s.wallPoints.insert(s.wallPoints.end(), points.begin(), points.end());
-    s.wallOf.insert(s.wallOf.end(), points.size(), Index(w));
+    const WallSamples samples = wall.type == "tank"
+                                    ? sampleContainer(wall.min, wall.max, spacing, wall.layers, parseFaces(wall.open))
+                                    : sampleSolidBox(wall.min, wall.max, spacing, wall.layers);
+    s.walls.append(samples);
+    s.wallOf.insert(s.wallOf.end(), samples.x.size(), Index(w));
   }
   checkClearOfWalls(s, scene, blockOf, where);
   return s;
@@ -89,7 +89,7 @@ std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string&
   SampledScene s = sampleScene(scene, where);
   std::unique_ptr<BoundaryModel> walls;
   switch (scene.solver.boundary) {
-    case BoundaryMethod::Akinci: walls = std::make_unique<AkinciBoundary>(BoundaryParticles(std::move(s.wallPoints)));
+    case BoundaryMethod::Akinci: walls = std::make_unique<AkinciBoundary>(BoundaryParticles(std::move(s.walls)));
   }
   return std::make_unique<MixtureSolver>(scene.solver, PhaseTable(scene.phases), s.fluid, std::move(walls), policy);
 }

@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "boundaries/boundary_particles.hpp"
 #include "mixture/mixture_solver.hpp"
 #include "scene/scene.hpp"
 
@@ -12,8 +13,8 @@ namespace mixsph {
 
 struct SampledScene {
   InitialFluid fluid;
-  std::vector<Vec3> wallPoints;
-  std::vector<Index> wallOf;  // which walls[] entry each wall point belongs to
+  WallSamples walls;
+  std::vector<Index> wallOf;  // which walls[] entry each wall sample belongs to
 };
 
 // Samples fluid and walls; throws InputError if a fluid block holds no particle or fluid

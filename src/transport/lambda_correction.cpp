@@ -13,8 +13,10 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
   marked_.assign(n, 0);
 
   // First prediction, lambda = 1 everywhere.
-  forEachParticle(policy, n, [&](Index i) {
-    negative_[i] = predictParticle(in, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K]);
+  dispatchPhaseCount(K, [&](auto KC) {
+    forEachParticle(policy, n, [&](Index i) {
+      negative_[i] = predictParticle<KC>(in, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K]);
+    });
   });
   negativeList_.clear();
   for (Index i = 0; i < n; ++i)
@@ -47,11 +49,13 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
       mark(i);
       for (Index j : (*in.neighbors)[i]) mark(j);
     }
-    forEachParticle(policy, Index(dirtyList_.size()), [&](Index t) {
-      const Index i = dirtyList_[t];
-      const Real li = lambda[i];
-      negative_[i] = predictParticle(in, i, [&](Index j) { return std::min(li, lambda[j]); },
-                                     &alphaNext[std::size_t(i) * K]);
+    dispatchPhaseCount(K, [&](auto KC) {
+      forEachParticle(policy, Index(dirtyList_.size()), [&](Index t) {
+        const Index i = dirtyList_[t];
+        const Real li = lambda[i];
+        negative_[i] = predictParticle<KC>(in, i, [&](Index j) { return std::min(li, lambda[j]); },
+                                           &alphaNext[std::size_t(i) * K]);
+      });
     });
     // Only re-predicted particles can have changed sign.
     negativeList_.clear();

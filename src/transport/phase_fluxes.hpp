@@ -30,21 +30,23 @@ struct TransportInputs {
 };
 
 // Visits the fluxes of particle i with each neighbour: visit(j, Tm, Td) with Tm[k], Td[k]
-// the fluxes T_m,ij and T_d,ij of phase k (volume fraction per second into i).
-template <class Visit>
+// the fluxes T_m,ij and T_d,ij of phase k (volume fraction per second into i). KC is the
+// phase count if known at compile time, else 0 (dispatchPhaseCount).
+template <Index KC, class Visit>
 inline void forEachPairFlux(const TransportInputs& in, Index i, Visit&& visit) {
-  const Index K = in.phases;
-  const Real h2 = in.kernel->supportRadius2();
+  const Index K = phaseCount<KC>(in.phases);
+  const CubicSplineKernel kernel = *in.kernel;  // a local copy stays in registers
+  const Real h2 = kernel.supportRadius2();
   const Real twoCdV0 = Real(2) * in.diffusion * in.V0;
   const Vec3 xi = in.x[i];
   const Real* ai = &in.alpha[std::size_t(i) * K];
   const Vec3* qi = &in.drift[std::size_t(i) * K];
-  Real Tm[kMaxPhases], Td[kMaxPhases];
+  Real Tm[KC ? KC : kMaxPhases], Td[KC ? KC : kMaxPhases];
   for (Index j : (*in.neighbors)[i]) {
     const Vec3 x_ij = xi - in.x[j];
     const Real r2 = squaredNorm(x_ij);
     if (r2 >= h2) continue;  // the list was built before advection
-    const Real g = in.kernel->gradFactor(std::sqrt(r2));
+    const Real g = kernel.gradFactor(std::sqrt(r2));
     const Vec3 gradW = x_ij * g;
     const Real d = twoCdV0 * (r2 * g) / (r2 + in.epsH2);  // x_ij . grad W = r^2 g
     const Real* aj = &in.alpha[std::size_t(j) * K];
@@ -64,11 +66,11 @@ namespace mixsph {
 // Eq. 20 for one particle: alpha~_k,i = alpha^n_k,i + dt sum_j w_ij (T_m,ij + T_d,ij), with the
 // pair weight w_ij = weight(j) (lambda_ij; 1 without correction). Writes the K predictions to
 // `out` and returns whether any is negative.
-template <class Weight>
+template <Index KC, class Weight>
 inline bool predictParticle(const TransportInputs& in, Index i, Weight&& weight, Real* out) {
-  const Index K = in.phases;
-  Real acc[kMaxPhases] = {};
-  forEachPairFlux(in, i, [&](Index j, const Real* Tm, const Real* Td) {
+  const Index K = phaseCount<KC>(in.phases);
+  Real acc[KC ? KC : kMaxPhases] = {};
+  forEachPairFlux<KC>(in, i, [&](Index j, const Real* Tm, const Real* Td) {
     const Real w = weight(j);
     for (Index k = 0; k < K; ++k) acc[k] += w * (Tm[k] + Td[k]);
   });

@@ -32,8 +32,10 @@ std::unique_ptr<TransportScheme> makeTransportScheme(const TransportParams& para
 
 void predictUnscaled(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext) {
   const Index K = in.phases;
-  forEachParticle(policy, Index(in.x.size()), [&](Index i) {
-    predictParticle(in, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K]);
+  dispatchPhaseCount(K, [&](auto KC) {
+    forEachParticle(policy, Index(in.x.size()), [&](Index i) {
+      predictParticle<KC>(in, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K]);
+    });
   });
 }
 

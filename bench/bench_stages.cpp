@@ -1,0 +1,237 @@
+// The hot stages of a step, each timed alone on a block of fluid at rest-like density:
+// a jittered lattice of N particles with two phases of random fractions and drift, no walls.
+// Counters report particles per second; run with --benchmark_counters_tabular=true.
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <random>
+
+#include "mixture/density_pressure.hpp"
+#include "mixture/mixture_solver.hpp"
+#include "mixture/pair_forces.hpp"
+#include "neighbors/cell_sort.hpp"
+#include "transport/lambda_correction.hpp"
+
+using namespace mixsph;
+
+namespace {
+
+class NoWalls final : public BoundaryModel {
+ public:
+  void prepare(const ExecutionPolicy&, const UniformGrid&, const CubicSplineKernel&, Real) override {}
+  void findNeighbors(const ExecutionPolicy&, const UniformGrid&, const CubicSplineKernel&,
+                     std::span<const Vec3>) override {}
+  void addDensity(const ExecutionPolicy&, const CubicSplineKernel&, std::span<const Vec3>,
+                  std::span<Real>) const override {}
+  void addForces(const ExecutionPolicy&, const CubicSplineKernel&, const ForceInputs&,
+                 std::span<Vec3>) const override {}
+  Index particleCount() const override { return 0; }
+  std::span<const Vec3> particlePositions() const override { return {}; }
+  std::size_t allocatedBytes() const override { return 0; }
+};
+
+// A cube of about n particles at spacing 0.005, with 1% jitter, a mixture whose fractions
+// vary smoothly through the block (with pure regions, so the correction has work to do); a
+// few steps are taken so the drift is developed.
+std::unique_ptr<MixtureSolver> makeBlock(Index n, TransportCorrection correction) {
+  const int side = int(std::round(std::cbrt(double(n))));
+  const double s = 0.005;
+  SolverParams p;
+  p.spacing = s;
+  p.timeStep = 1e-4;
+  p.drag.coefficient = 0.01;
+  p.diffusion = 0.001;
+  p.transport.correction = correction;
+  p.gravity = {0, -9.81, 0};
+  p.domain = Box{{-0.1, -0.1, -0.1}, {side * s + 0.1, side * s + 0.1, side * s + 0.1}};
+  InitialFluid fluid;
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> jitter(-0.01 * s, 0.01 * s);
+  for (int k = 0; k < side; ++k)
+    for (int j = 0; j < side; ++j)
+      for (int i = 0; i < side; ++i) {
+        fluid.x.emplace_back(Real((i + 0.5) * s + jitter(rng)), Real((j + 0.5) * s + jitter(rng)),
+                             Real((k + 0.5) * s + jitter(rng)));
+        fluid.u.emplace_back();
+        const double a = std::clamp(0.5 + 0.8 * std::sin(0.3 * i) * std::cos(0.2 * j + 0.1 * k), 0.0, 1.0);
+        fluid.alpha.push_back(Real(a));
+        fluid.alpha.push_back(Real(1 - a));
+      }
+  PhaseTable phases({Phase{"light", 500, {}}, Phase{"heavy", 1000, {}}});
+  auto solver = std::make_unique<MixtureSolver>(p, phases, fluid, std::make_unique<NoWalls>());
+  for (int i = 0; i < 3; ++i) solver->step();
+  return solver;
+}
+
+MixtureSolver& block(Index n, TransportCorrection c = TransportCorrection::Lambda) {
+  static std::map<std::pair<Index, int>, std::unique_ptr<MixtureSolver>> cache;
+  auto& s = cache[{n, int(c)}];
+  if (!s) s = makeBlock(n, c);
+  return *s;
+}
+
+void report(benchmark::State& state, Index n) {
+  state.counters["particles/s"] = benchmark::Counter(double(n), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["N"] = double(n);
+}
+
+void BM_Step(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  for (auto _ : state) s.step();
+  report(state, s.particleCount());
+}
+
+void BM_CellSort(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  const auto x = s.store().get(s.fields().x);
+  CellSort sort;
+  const double h = s.params().supportRadius();
+  const UniformGrid grid(s.params().domain.lo, s.params().domain.hi, h);
+  for (auto _ : state) {
+    sort.sort(s.policy(), grid, s.params().domain, x);
+    benchmark::DoNotOptimize(sort.order().data());
+  }
+  report(state, s.particleCount());
+}
+
+void BM_NeighborList(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  const auto x = s.store().get(s.fields().x);
+  const double h = s.params().supportRadius();
+  const UniformGrid grid(s.params().domain.lo, s.params().domain.hi, h);
+  CellSort sort;
+  sort.sort(s.policy(), grid, s.params().domain, x);  // already sorted: identity order
+  NeighborList list;
+  for (auto _ : state) list.build(s.policy(), grid, Real(h), x, x, sort.cellStart(), true);
+  report(state, s.particleCount());
+  state.counters["pairs/particle"] = double(list.pairCount()) / s.particleCount();
+}
+
+void BM_Density(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  std::vector<Real> ratio(s.particleCount());
+  for (auto _ : state)
+    computeDensityRatio(s.policy(), s.kernel(), Real(s.params().restVolume()), s.neighbors(),
+                        s.store().get(s.fields().x), ratio);
+  report(state, s.particleCount());
+}
+
+void BM_PairForces(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  const FieldStore& st = s.store();
+  const FluidFields& f = s.fields();
+  std::vector<Vec3> force(s.particleCount());
+  const Real h = s.kernel().supportRadius();
+  const PairForceParams c{Real(0.02), Real(0.01) * h * h, Real(s.params().restVolume())};
+  for (auto _ : state)
+    computePairForces(s.policy(), s.kernel(), c, s.neighbors(), st.get(f.x), st.get(f.u), st.get(f.rho),
+                      st.get(f.p), st.get(f.V), st.get(f.rhoM), force);
+  report(state, s.particleCount());
+}
+
+TransportInputs transportInputs(const MixtureSolver& s) {
+  TransportInputs in;
+  const Real h = s.kernel().supportRadius();
+  in.phases = s.phases().count();
+  in.dt = Real(s.params().timeStep);
+  in.V0 = Real(s.params().restVolume());
+  in.diffusion = Real(s.params().diffusion);
+  in.epsH2 = Real(s.params().epsilon) * h * h;
+  in.kernel = &s.kernel();
+  in.neighbors = &s.neighbors();
+  in.x = s.store().get(s.fields().x);
+  in.alpha = s.store().get(s.fields().alpha);
+  in.drift = s.store().get(s.fields().drift);
+  return in;
+}
+
+void BM_TransportNone(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  const TransportInputs in = transportInputs(s);
+  std::vector<Real> next(in.alpha.size());
+  for (auto _ : state) predictUnscaled(s.policy(), in, next);
+  report(state, s.particleCount());
+}
+
+void BM_TransportLambda(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  const TransportInputs in = transportInputs(s);
+  std::vector<Real> next(in.alpha.size());
+  LambdaCorrection lambda(2);
+  TransportReport r;
+  for (auto _ : state) lambda.predict(s.policy(), in, next, r);
+  report(state, s.particleCount());
+  state.counters["corrected"] = r.correctedParticles;
+}
+
+constexpr int64_t k65K = 65600, k1M = 1000000;
+
+}  // namespace
+
+BENCHMARK(BM_Step)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CellSort)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_NeighborList)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Density)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PairForces)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TransportNone)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TransportLambda)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+
+namespace {
+// Prototype: strip-mined lanes.
+constexpr Index kLanes = 32;
+void predictLanes(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext) {
+  const CubicSplineKernel kernel = *in.kernel;
+  const Real twoCdV0 = Real(2) * in.diffusion * in.V0;
+  const Real V0 = in.V0;
+  const Real epsH2 = in.epsH2;
+  const Vec3* x = in.x.data();
+  const Real* alpha = in.alpha.data();
+  const Vec3* q = in.drift.data();
+  forEachParticle(policy, Index(in.x.size()), [&](Index i) {
+    const Vec3 xi = x[i];
+    const Real a0 = alpha[2 * i], a1 = alpha[2 * i + 1];
+    const Vec3 q0 = q[2 * i], q1 = q[2 * i + 1];
+    Real acc0[kLanes] = {}, acc1[kLanes] = {};
+    const auto nb = (*in.neighbors)[i];
+    const Index n = Index(nb.size());
+    const Index* nbp = nb.data();
+    for (Index base = 0; base < n; base += kLanes) {
+      const int m = int(std::min(kLanes, n - base));
+      const Index* chunk = nbp + base;
+      for (int t = 0; t < int(kLanes); ++t) {
+        const Index j = chunk[t];
+        const Real w = t < m ? Real(1) : Real(0);
+        const Vec3 x_ij = xi - x[j];
+        const Real r2 = squaredNorm(x_ij);
+        const Real g = kernel.gradFactor(std::sqrt(r2));
+        const Vec3 gradW = x_ij * g;
+        const Real d = twoCdV0 * (r2 * g) / (r2 + epsH2);
+        acc0[t] += w * (-V0 * dot(q0 + q[2 * j], gradW) + d * (a0 - alpha[2 * j]));
+        acc1[t] += w * (-V0 * dot(q1 + q[2 * j + 1], gradW) + d * (a1 - alpha[2 * j + 1]));
+      }
+    }
+    Real s0 = 0, s1 = 0;
+    for (Index t = 0; t < kLanes; ++t) { s0 += acc0[t]; s1 += acc1[t]; }
+    alphaNext[2 * i] = a0 + in.dt * s0;
+    alphaNext[2 * i + 1] = a1 + in.dt * s1;
+  });
+}
+void BM_TransportLanes(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  const TransportInputs in = transportInputs(s);
+  std::vector<Real> next(in.alpha.size()), ref(in.alpha.size());
+  predictUnscaled(s.policy(), in, ref);
+  for (auto _ : state) predictLanes(s.policy(), in, next);
+  double err = 0;
+  for (std::size_t k = 0; k < ref.size(); ++k) err = std::max(err, double(std::abs(ref[k] - next[k])));
+  state.counters["maxdiff"] = err;
+  report(state, s.particleCount());
+}
+}  // namespace
+BENCHMARK(BM_TransportLanes)->Arg(k65K)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_MAIN();
