@@ -10,6 +10,7 @@
 #include <memory>
 #include <random>
 
+#include "boundaries/akinci_boundary.hpp"
 #include "mixture/density_pressure.hpp"
 #include "mixture/mixture_solver.hpp"
 #include "mixture/pair_forces.hpp"
@@ -19,20 +20,6 @@
 using namespace mixsph;
 
 namespace {
-
-class NoWalls final : public BoundaryModel {
- public:
-  void prepare(const ExecutionPolicy&, const UniformGrid&, const CubicSplineKernel&, Real) override {}
-  void findNeighbors(const ExecutionPolicy&, const UniformGrid&, const CubicSplineKernel&,
-                     std::span<const Vec3>) override {}
-  void addDensity(const ExecutionPolicy&, const CubicSplineKernel&, std::span<const Vec3>,
-                  std::span<Real>) const override {}
-  void addForces(const ExecutionPolicy&, const CubicSplineKernel&, const ForceInputs&,
-                 std::span<Vec3>) const override {}
-  Index particleCount() const override { return 0; }
-  std::span<const Vec3> particlePositions() const override { return {}; }
-  std::size_t allocatedBytes() const override { return 0; }
-};
 
 // A cube of about n particles at spacing 0.005, with 1% jitter, a mixture whose fractions
 // vary smoothly through the block (with pure regions, so the correction has work to do); a
@@ -62,7 +49,7 @@ std::unique_ptr<MixtureSolver> makeBlock(Index n, TransportCorrection correction
         fluid.alpha.push_back(Real(1 - a));
       }
   PhaseTable phases({Phase{"light", 500, {}}, Phase{"heavy", 1000, {}}});
-  auto solver = std::make_unique<MixtureSolver>(p, phases, fluid, std::make_unique<NoWalls>());
+  auto solver = std::make_unique<MixtureSolver>(p, phases, fluid, std::make_unique<AkinciBoundary>(BoundaryParticles()));
   for (int i = 0; i < 3; ++i) solver->step();
   return solver;
 }
@@ -181,57 +168,4 @@ BENCHMARK(BM_TransportNone)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)-
 BENCHMARK(BM_TransportLambda)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 
-namespace {
-// Prototype: strip-mined lanes.
-constexpr Index kLanes = 32;
-void predictLanes(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext) {
-  const CubicSplineKernel kernel = *in.kernel;
-  const Real twoCdV0 = Real(2) * in.diffusion * in.V0;
-  const Real V0 = in.V0;
-  const Real epsH2 = in.epsH2;
-  const Vec3* x = in.x.data();
-  const Real* alpha = in.alpha.data();
-  const Vec3* q = in.drift.data();
-  forEachParticle(policy, Index(in.x.size()), [&](Index i) {
-    const Vec3 xi = x[i];
-    const Real a0 = alpha[2 * i], a1 = alpha[2 * i + 1];
-    const Vec3 q0 = q[2 * i], q1 = q[2 * i + 1];
-    Real acc0[kLanes] = {}, acc1[kLanes] = {};
-    const auto nb = (*in.neighbors)[i];
-    const Index n = Index(nb.size());
-    const Index* nbp = nb.data();
-    for (Index base = 0; base < n; base += kLanes) {
-      const int m = int(std::min(kLanes, n - base));
-      const Index* chunk = nbp + base;
-      for (int t = 0; t < int(kLanes); ++t) {
-        const Index j = chunk[t];
-        const Real w = t < m ? Real(1) : Real(0);
-        const Vec3 x_ij = xi - x[j];
-        const Real r2 = squaredNorm(x_ij);
-        const Real g = kernel.gradFactor(std::sqrt(r2));
-        const Vec3 gradW = x_ij * g;
-        const Real d = twoCdV0 * (r2 * g) / (r2 + epsH2);
-        acc0[t] += w * (-V0 * dot(q0 + q[2 * j], gradW) + d * (a0 - alpha[2 * j]));
-        acc1[t] += w * (-V0 * dot(q1 + q[2 * j + 1], gradW) + d * (a1 - alpha[2 * j + 1]));
-      }
-    }
-    Real s0 = 0, s1 = 0;
-    for (Index t = 0; t < kLanes; ++t) { s0 += acc0[t]; s1 += acc1[t]; }
-    alphaNext[2 * i] = a0 + in.dt * s0;
-    alphaNext[2 * i + 1] = a1 + in.dt * s1;
-  });
-}
-void BM_TransportLanes(benchmark::State& state) {
-  MixtureSolver& s = block(Index(state.range(0)));
-  const TransportInputs in = transportInputs(s);
-  std::vector<Real> next(in.alpha.size()), ref(in.alpha.size());
-  predictUnscaled(s.policy(), in, ref);
-  for (auto _ : state) predictLanes(s.policy(), in, next);
-  double err = 0;
-  for (std::size_t k = 0; k < ref.size(); ++k) err = std::max(err, double(std::abs(ref[k] - next[k])));
-  state.counters["maxdiff"] = err;
-  report(state, s.particleCount());
-}
-}  // namespace
-BENCHMARK(BM_TransportLanes)->Arg(k65K)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

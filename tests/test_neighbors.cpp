@@ -14,14 +14,15 @@ using namespace mixsph;
 namespace {
 
 struct SortedSet {
-  std::vector<Vec3> x;
+  Vec3Columns x;
   std::vector<Index> id;  // original index of each sorted particle
   std::vector<Index> cellStart;
 };
 
 SortedSet sortByCell(const UniformGrid& grid, const Box& domain, const std::vector<Vec3>& points) {
   CellSort sort;
-  sort.sort({}, grid, domain, points);
+  const Vec3Columns columns(points);
+  sort.sort({}, grid, domain, columns.view());
   SortedSet s;
   for (Index i : sort.order()) {
     s.x.push_back(points[i]);
@@ -55,7 +56,7 @@ TEST(CellSort, OrdersByCellStablyAndRemovesParticlesOutsideTheDomain) {
   const std::vector<Vec3> x{{0.9f, 0.1f, 0.1f}, {0.1f, 0.1f, 0.1f}, {2.f, 0.f, 0.f},
                             {0.15f, 0.12f, 0.1f}, {0.5f, 0.5f, 0.5f}, {-0.1f, 0.5f, 0.5f}};
   CellSort sort;
-  sort.sort({}, grid, domain, x);
+  sort.sort({}, grid, domain, Vec3Columns(x).view());
   EXPECT_EQ(sort.removedCount(), 2u);
   const std::vector<Index> expected{1, 3, 0, 4};  // cell 0 (stable: 1 before 3), cell 3, cell 42
   EXPECT_EQ(std::vector<Index>(sort.order().begin(), sort.order().end()), expected);
@@ -73,7 +74,7 @@ TEST(NeighborList, EqualsBruteForceOnRandomParticles) {
   const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(0.3, 0.3, 0.3), h);
   const SortedSet s = sortByCell(grid, Box{{0, 0, 0}, {0.3, 0.3, 0.3}}, x);
   NeighborList list;
-  list.build({}, grid, h, s.x, s.x, s.cellStart, true);
+  list.build({}, grid, h, s.x.view(), s.x.view(), s.cellStart, true);
   const auto expected = bruteForce(x, h);
   EXPECT_EQ(fromList(list, s.id), expected);
   EXPECT_GT(expected.size(), 10000u);
@@ -93,7 +94,7 @@ TEST(NeighborList, FindsPairsAcrossCellFacesAndAtTheDomainEdges) {
   const SortedSet s = sortByCell(grid, Box{{0, 0, 0}, {0.5 + 1e-6, 0.5 + 1e-6, 0.1 + 1e-6}}, x);
   ASSERT_EQ(s.x.size(), x.size());
   NeighborList list;
-  list.build({}, grid, Real(0.0999), s.x, s.x, s.cellStart, true);
+  list.build({}, grid, Real(0.0999), s.x.view(), s.x.view(), s.cellStart, true);
   EXPECT_EQ(fromList(list, s.id), bruteForce(x, Real(0.0999)));
 }
 
@@ -106,16 +107,18 @@ TEST(NeighborList, IsUnchangedBySortingAgain) {
   const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(0.2, 0.2, 0.2), h);
   const Box domain{{0, 0, 0}, {0.2, 0.2, 0.2}};
   const SortedSet once = sortByCell(grid, domain, x);
-  const SortedSet twice = sortByCell(grid, domain, once.x);
+  std::vector<Vec3> sortedOnce;
+  for (Index i = 0; i < once.x.size(); ++i) sortedOnce.push_back(once.x[i]);
+  const SortedSet twice = sortByCell(grid, domain, sortedOnce);
   EXPECT_EQ(once.x.size(), twice.x.size());
   // Sorting sorted particles is the identity.
   for (Index i = 0; i < twice.id.size(); ++i) EXPECT_EQ(twice.id[i], i);
   NeighborList a;
-  a.build({}, grid, h, once.x, once.x, once.cellStart, true);
+  a.build({}, grid, h, once.x.view(), once.x.view(), once.cellStart, true);
   NeighborList b;
   std::vector<Index> ids(twice.id.size());
   for (Index i = 0; i < ids.size(); ++i) ids[i] = once.id[twice.id[i]];
-  b.build({}, grid, h, twice.x, twice.x, twice.cellStart, true);
+  b.build({}, grid, h, twice.x.view(), twice.x.view(), twice.cellStart, true);
   EXPECT_EQ(fromList(a, once.id), fromList(b, ids));
 }
 
@@ -129,7 +132,7 @@ TEST(NeighborList, QueriesAgainstADifferentSet) {
   const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(0.2, 0.2, 0.2), h);
   const SortedSet t = sortByCell(grid, Box{{0, 0, 0}, {0.2, 0.2, 0.2}}, targets);
   NeighborList list;
-  list.build({}, grid, h, query, t.x, t.cellStart, false);
+  list.build({}, grid, h, Vec3Columns(query).view(), t.x.view(), t.cellStart, false);
   for (Index i = 0; i < query.size(); ++i) {
     std::set<Index> expected, found;
     for (Index j = 0; j < targets.size(); ++j)
@@ -137,4 +140,32 @@ TEST(NeighborList, QueriesAgainstADifferentSet) {
     for (Index j : list[i]) found.insert(t.id[j]);
     EXPECT_EQ(found, expected) << "query " << i;
   }
+}
+
+TEST(NeighborList, VectorisedAndPortableRangeScansAgree) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.f, 0.05f);
+  std::vector<Vec3> pts(300);
+  for (Vec3& p : pts) p = {u(rng), u(rng), u(rng)};
+  const Vec3Columns t(pts);
+  std::vector<Index> a(400), b(400);
+  for (Index begin : {0u, 3u, 17u}) {
+    for (Index end : {begin, begin + 1, begin + 15, begin + 16, begin + 33, Index(300)}) {
+      const Index skip = begin + 5;
+      const Index na = appendWithin(t.view(), begin, end, pts[10], Real(0.02 * 0.02), skip, a.data());
+      const Index nb = appendWithinPortable(t.view(), begin, end, pts[10], Real(0.02 * 0.02), skip, b.data());
+      ASSERT_EQ(na, nb) << begin << ".." << end;
+      for (Index k = 0; k < na; ++k) EXPECT_EQ(a[k], b[k]);
+    }
+  }
+}
+
+TEST(NeighborList, IsPaddedWithValidIndicesAfterTheLastList) {
+  const std::vector<Vec3> pts{{0.f, 0.f, 0.f}, {0.01f, 0.f, 0.f}, {0.5f, 0.5f, 0.5f}};
+  const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(1, 1, 1), 0.1);
+  const SortedSet s = sortByCell(grid, Box{{0, 0, 0}, {1, 1, 1}}, pts);
+  NeighborList list;
+  list.build({}, grid, Real(0.1), s.x.view(), s.x.view(), s.cellStart, true);
+  ASSERT_EQ(list.pairCount(), 2u);
+  for (int k = 0; k < NeighborList::kPadding; ++k) EXPECT_LT(list.rawIndices()[list.pairCount() + k], s.x.size());
 }

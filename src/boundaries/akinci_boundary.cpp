@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "neighbors/neighbor_lanes.hpp"
+
 namespace mixsph {
 
 void AkinciBoundary::prepare(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
@@ -10,56 +12,65 @@ void AkinciBoundary::prepare(const ExecutionPolicy& policy, const UniformGrid& g
 }
 
 void AkinciBoundary::findNeighbors(const ExecutionPolicy& policy, const UniformGrid& grid,
-                                   const CubicSplineKernel& kernel, std::span<const Vec3> x) {
+                                   const CubicSplineKernel& kernel, ConstVec3ArrayView x) {
   neighbors_.build(policy, grid, kernel.supportRadius(), x, particles_.positions(), particles_.cellStart(),
-                   /*excludeSelf=*/false);
+                   /*excludeSelf=*/false, particles_.cellsNearWalls());
 }
 
 void AkinciBoundary::addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef,
-                                std::span<const Vec3> x, std::span<Real> ratio) const {
+                                ConstVec3ArrayView x, std::span<Real> ratio) const {
   const CubicSplineKernel kernel = kernelRef;  // a local copy stays in registers
-  const auto xb = particles_.positions();
+  const ConstVec3ArrayView xb = particles_.positions();
   const auto Vb = particles_.volumes();
-  forEachParticle(policy, Index(x.size()), [&](Index i) {
-    const auto nb = neighbors_[i];
-    if (nb.empty()) return;
-    Real sum = 0;
-    for (Index b : nb) sum += Vb[b] * kernel.W(norm(x[i] - xb[b]));
-    ratio[i] += sum;
+  forEachParticle(policy, x.size(), [&](Index i) {
+    if (neighbors_[i].empty()) return;
+    const Vec3 xi = x[i];
+    Real sum[kLanes] = {};
+    forEachNeighborLane(neighbors_, i, [&](int t, Index b, Real w) {
+      const Real dx = xi.x - xb.x[b], dy = xi.y - xb.y[b], dz = xi.z - xb.z[b];
+      sum[t] += w * Vb[b] * kernel.W(std::sqrt(dx * dx + dy * dy + dz * dz));
+    });
+    ratio[i] += laneSum(sum);
   });
 }
 
 void AkinciBoundary::addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, const ForceInputs& in,
                                std::span<Vec3> f) const {
   const CubicSplineKernel kernel = kernelRef;
-  const auto xb = particles_.positions();
+  const ConstVec3ArrayView xb = particles_.positions();
   const auto vb = particles_.velocities();
   const auto Vb = particles_.volumes();
-  forEachParticle(policy, Index(in.x.size()), [&](Index i) {
-    const auto nb = neighbors_[i];
-    if (nb.empty()) return;
+  const Real etaW = in.wallViscosity;
+  forEachParticle(policy, in.x.size(), [&](Index i) {
+    if (neighbors_[i].empty()) return;
     const Vec3 xi = in.x[i], ui = in.u[i];
-    Vec3 fi{};
-    for (Index b : nb) {
+    const Real pi = in.p[i], rhoi = in.rho[i], rhoMi = in.rhoM[i];
+    Real fx[kLanes] = {}, fy[kLanes] = {}, fz[kLanes] = {};
+    forEachNeighborLane(neighbors_, i, [&](int t, Index b, Real w) {
       const Vec3 x_ib = xi - xb[b];
       const Real r2 = squaredNorm(x_ib);
-      const Vec3 gradW = kernel.gradW(x_ib, std::sqrt(r2));
-      // Pressure mirrored into the wall, per unit volume of i: - 2 V_b p_i grad W_ib.
-      const Real pb = std::max(Real(0), in.p[i] + in.rho[i] * dot(in.gravity, xb[b] - xi));
-      fi -= gradW * ((in.p[i] + pb) * Vb[b]);
-      const Real ux = dot(ui - vb[b], x_ib);
-      if (in.wallViscosity > 0 && ux < Real(0)) {
-        // Eq. 14 with rho_j = rho_i and m_j = rho_m,i V_b; times rho_i for "per unit volume".
-        const Real Pi = -in.wallViscosity / in.rho[i] * ux / (r2 + in.epsH2);
-        fi -= gradW * (in.rho[i] * in.rhoM[i] * Vb[b] * Pi);
-      }
-    }
-    f[i] += fi;
+      const Real g = kernel.gradFactor(std::sqrt(r2));
+      // Pressure mirrored into the wall, with the hydrostatic increment to the wall sample
+      // (Adami et al. 2012): p_b = max(0, p_i + rho_i g . (x_b - x_i)). Without it the wall
+      // carries none of the hydrostatic gradient and fluid beside it sinks. Per unit volume
+      // of i: - V_b (p_i + p_b) grad W_ib.
+      const Real pb = std::max(Real(0), pi - rhoi * dot(in.gravity, x_ib));
+      Real s = -Vb[b] * (pi + pb);
+      // Wall friction: Eq. 14 against the wall velocity, with rho_j = rho_i and m_j = rho_m,i V_b,
+      // times rho_i for "per unit volume" (0 when wall_viscosity is 0).
+      const Real ux = std::min(dot(ui - vb[b], x_ib), Real(0));
+      s -= rhoi * rhoMi * Vb[b] * (-etaW / rhoi * ux / (r2 + in.epsH2));
+      s *= w * g;
+      fx[t] += s * x_ib.x;
+      fy[t] += s * x_ib.y;
+      fz[t] += s * x_ib.z;
+    });
+    f[i] += laneSum(fx, fy, fz);
   });
 }
 
 std::size_t AkinciBoundary::allocatedBytes() const {
-  return neighbors_.allocatedBytes() + particles_.size() * (2 * sizeof(Vec3) + sizeof(Real));
+  return neighbors_.allocatedBytes() + particles_.size() * (4 * sizeof(Real) + sizeof(Vec3));
 }
 
 }  // namespace mixsph

@@ -18,14 +18,14 @@ class AkinciBoundary final : public BoundaryModel {
   void prepare(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
                        Real spacing) override;
   void findNeighbors(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
-                     std::span<const Vec3> x) override;
-  void addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, std::span<const Vec3> x,
+                     ConstVec3ArrayView x) override;
+  void addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, ConstVec3ArrayView x,
                   std::span<Real> ratio) const override;
   void addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
                  std::span<Vec3> f) const override;
 
   Index particleCount() const override { return particles_.size(); }
-  std::span<const Vec3> particlePositions() const override { return particles_.positions(); }
+  ConstVec3ArrayView particlePositions() const override { return particles_.positions(); }
   std::size_t allocatedBytes() const override;
   const BoundaryParticles& particles() const { return particles_; }
   const NeighborList& neighbors() const { return neighbors_; }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/parallel.hpp"
+#include "core/vec3_array.hpp"
 #include "kernels/cubic_spline.hpp"
 #include "neighbors/uniform_grid.hpp"
 
@@ -23,13 +24,14 @@ class BoundaryModel {
                        Real spacing) = 0;
   // Every step, after the fluid is sorted: which wall samples each fluid particle sees.
   virtual void findNeighbors(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
-                             std::span<const Vec3> x) = 0;
+                             ConstVec3ArrayView x) = 0;
   // Adds the walls' share of rho_i / rho_m,i.
-  virtual void addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, std::span<const Vec3> x,
+  virtual void addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, ConstVec3ArrayView x,
                           std::span<Real> ratio) const = 0;
   // Adds the walls' pressure (and friction) force per unit volume of the fluid particle.
   struct ForceInputs {
-    std::span<const Vec3> x, u;
+    ConstVec3ArrayView x;
+    std::span<const Vec3> u;
     std::span<const Real> rho, p, rhoM;
     Real wallViscosity = 0, epsH2 = 0;
     Vec3 gravity{};
@@ -38,7 +40,7 @@ class BoundaryModel {
                          std::span<Vec3> f) const = 0;
 
   virtual Index particleCount() const = 0;
-  virtual std::span<const Vec3> particlePositions() const = 0;
+  virtual ConstVec3ArrayView particlePositions() const = 0;
   virtual std::size_t allocatedBytes() const = 0;
 };
 

@@ -19,25 +19,27 @@ void BoundaryParticles::prepare(const ExecutionPolicy& policy, const UniformGrid
                                 const CubicSplineKernel& kernel, Real spacing) {
   CellSort sort;
   const Box everywhere{Vec3d(-1e300, -1e300, -1e300), Vec3d(1e300, 1e300, 1e300)};
-  sort.sort(policy, grid, everywhere, x_);
-  std::vector<Vec3> x(x_.size()), v(v_.size());
+  sort.sort(policy, grid, everywhere, x_.view());
+  Vec3Columns x;
+  std::vector<Vec3> v(v_.size());
   std::vector<Real> volume(volume_.size());
   const auto order = sort.order();
   for (Index i = 0; i < order.size(); ++i) {
-    x[i] = x_[order[i]];
+    x.push_back(x_[order[i]]);
     v[i] = v_[order[i]];
     volume[i] = volume_[order[i]];
   }
-  x_.swap(x);
+  x_ = std::move(x);
   v_.swap(v);
   volume_.swap(volume);
   cellStart_.assign(sort.cellStart().begin(), sort.cellStart().end());
+  near_ = targetsNearCells(grid, cellStart_);
 
   bool akinci = false;
   for (Real V : volume_) akinci |= V == WallSamples::kAkinciVolume;
   if (!akinci) return;
   NeighborList neighbors;
-  neighbors.build(policy, grid, kernel.supportRadius(), x_, x_, cellStart_, /*excludeSelf=*/false);
+  neighbors.build(policy, grid, kernel.supportRadius(), x_.view(), x_.view(), cellStart_, /*excludeSelf=*/false);
   const Real gamma = flatWallGamma(kernel, spacing);
   std::vector<Real> computed(volume_.size());
   forEachParticle(policy, size(), [&](Index b) {

@@ -15,10 +15,12 @@
 //
 // Boundary particles carry no phases.
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
 #include "core/parallel.hpp"
+#include "core/vec3_array.hpp"
 #include "kernels/cubic_spline.hpp"
 #include "neighbors/uniform_grid.hpp"
 
@@ -39,14 +41,16 @@ struct WallSamples {
 class BoundaryParticles {
  public:
   BoundaryParticles() = default;
-  explicit BoundaryParticles(WallSamples samples)
-      : x_(std::move(samples.x)), v_(x_.size()), volume_(std::move(samples.volume)) {}
+  explicit BoundaryParticles(const WallSamples& samples)
+      : x_(samples.x), v_(samples.x.size()), volume_(samples.volume) {}
 
-  Index size() const { return Index(x_.size()); }
-  std::span<const Vec3> positions() const { return x_; }
+  Index size() const { return x_.size(); }
+  ConstVec3ArrayView positions() const { return x_.view(); }
   std::span<const Vec3> velocities() const { return v_; }
   std::span<const Real> volumes() const { return volume_; }
   std::span<const Index> cellStart() const { return cellStart_; }
+  // Per grid cell, whether a wall particle is in reach (targetsNearCells).
+  std::span<const std::uint8_t> cellsNearWalls() const { return near_; }
 
   // Sorts the particles by cell of `grid` (the grid the fluid is searched with) and computes
   // the Akinci volumes for fluid spacing s. Called once for static walls.
@@ -56,9 +60,11 @@ class BoundaryParticles {
   static Real flatWallGamma(const CubicSplineKernel& kernel, Real spacing);
 
  private:
-  std::vector<Vec3> x_, v_;
+  Vec3Columns x_;
+  std::vector<Vec3> v_;
   std::vector<Real> volume_;
   std::vector<Index> cellStart_;
+  std::vector<std::uint8_t> near_;
 };
 
 }  // namespace mixsph

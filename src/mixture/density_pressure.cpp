@@ -1,15 +1,20 @@
 #include "mixture/density_pressure.hpp"
 
+#include "neighbors/neighbor_lanes.hpp"
+
 namespace mixsph {
 
 void computeDensityRatio(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, Real V0,
-                         const NeighborList& neighbors, std::span<const Vec3> x, std::span<Real> ratio) {
+                         const NeighborList& neighbors, ConstVec3ArrayView x, std::span<Real> ratio) {
   const CubicSplineKernel kernel = kernelRef;  // a local copy stays in registers
-  forEachParticle(policy, Index(x.size()), [&](Index i) {
+  forEachParticle(policy, x.size(), [&](Index i) {
     const Vec3 xi = x[i];
-    Real sum = kernel.W0();
-    for (Index j : neighbors[i]) sum += kernel.W(norm(xi - x[j]));
-    ratio[i] = V0 * sum;
+    Real sum[kLanes] = {};
+    forEachNeighborLane(neighbors, i, [&](int t, Index j, Real w) {
+      const Real dx = xi.x - x.x[j], dy = xi.y - x.y[j], dz = xi.z - x.z[j];
+      sum[t] += w * kernel.W(std::sqrt(dx * dx + dy * dy + dz * dz));
+    });
+    ratio[i] = V0 * (kernel.W0() + laneSum(sum));
   });
 }
 

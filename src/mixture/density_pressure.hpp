@@ -5,6 +5,7 @@
 #include <span>
 
 #include "core/parallel.hpp"
+#include "core/vec3_array.hpp"
 #include "kernels/cubic_spline.hpp"
 #include "neighbors/neighbor_list.hpp"
 
@@ -14,7 +15,7 @@ namespace mixsph {
 // rho_i / rho_m,i = V0 (W(0) + sum_{j != i} W_ij) so that it does not depend on the masses
 // of the neighbours (the number-density form of Solenthaler & Pajarola 2008).
 void computeDensityRatio(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, Real V0,
-                         const NeighborList& neighbors, std::span<const Vec3> x, std::span<Real> ratio);
+                         const NeighborList& neighbors, ConstVec3ArrayView x, std::span<Real> ratio);
 
 // Eq. 12 with exponent 7, clamped at zero: p_i = max(0, kappa rho_m,i (ratio^7 - 1)).
 // `rho` holds the ratio on entry and the density rho_i = ratio rho_m,i on return; V_i = m_i / rho_i.

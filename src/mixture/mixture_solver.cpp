@@ -17,11 +17,11 @@ namespace mixsph {
 namespace {
 
 // The grid covers the domain and a margin for the walls around it (they may lie outside).
-UniformGrid makeGrid(const SolverParams& params, std::span<const Vec3> wallPoints) {
+UniformGrid makeGrid(const SolverParams& params, ConstVec3ArrayView wallPoints) {
   Vec3d lo = params.domain.lo, hi = params.domain.hi;
-  for (const Vec3& b : wallPoints) {
-    lo = cwiseMin(lo, Vec3d(b));
-    hi = cwiseMax(hi, Vec3d(b));
+  for (Index b = 0; b < wallPoints.size(); ++b) {
+    lo = cwiseMin(lo, Vec3d(wallPoints[b]));
+    hi = cwiseMax(hi, Vec3d(wallPoints[b]));
   }
   const double h = params.supportRadius();
   return UniformGrid(lo - Vec3d(2 * h, 2 * h, 2 * h), hi + Vec3d(2 * h, 2 * h, 2 * h), h);
@@ -38,7 +38,7 @@ MixtureSolver::MixtureSolver(const SolverParams& params, PhaseTable phases, cons
       walls_(std::move(walls)),
       transport_(params.transport) {
   const Index K = phases_.count();
-  fields_.x = store_.add<Vec3>("x");
+  fields_.x = store_.addColumns("x");
   fields_.alpha = store_.add<Real>("alpha", K);
   fields_.uk = store_.add<Vec3>("uk", K);
   fields_.u = store_.add<Vec3>("u");
@@ -61,7 +61,7 @@ MixtureSolver::MixtureSolver(const SolverParams& params, PhaseTable phases, cons
   auto u = store_.get(fields_.u);
   auto id = store_.get(fields_.id);
   for (Index i = 0; i < n; ++i) {
-    x[i] = fluid.x[i];
+    x.set(i, fluid.x[i]);
     u[i] = fluid.u.empty() ? Vec3{} : fluid.u[i];
     id[i] = i;
     for (Index k = 0; k < K; ++k) {
@@ -112,7 +112,7 @@ void MixtureSolver::sortAndFindNeighbors() {
   // that coincides with the domain's face may cross that face by a fraction of s.
   const double h = params_.supportRadius();
   const Box keep{params_.domain.lo - Vec3d(h, h, h), params_.domain.hi + Vec3d(h, h, h)};
-  sort_.sort(policy_, grid_, keep, store_.get(fields_.x));
+  sort_.sort(policy_, grid_, keep, std::as_const(store_).get(fields_.x));
   removed_ += sort_.removedCount();
   store_.permute(policy_, sort_.order());
   const auto x = std::as_const(store_).get(fields_.x);
@@ -171,7 +171,11 @@ void MixtureSolver::advect() {
   const auto x = store_.get(fields_.x);
   const auto u = std::as_const(store_).get(fields_.u);
   const Real dt = Real(params_.timeStep);
-  forEachParticle(policy_, store_.size(), [&](Index i) { x[i] += u[i] * dt; });
+  forEachParticle(policy_, store_.size(), [&](Index i) {
+    x.x[i] += u[i].x * dt;
+    x.y[i] += u[i].y * dt;
+    x.z[i] += u[i].z * dt;
+  });
 }
 
 void MixtureSolver::transportPhases() {

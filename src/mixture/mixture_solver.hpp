@@ -28,7 +28,7 @@ struct InitialFluid {
 
 // The fluid particle fields. State fields travel with the particles through the sort.
 struct FluidFields {
-  FieldId<Vec3> x;          // position (m)
+  Vec3FieldId x;            // position (m), stored as three columns
   FieldId<Real> alpha;      // alpha_k, K per particle, sum 1
   FieldId<Vec3> uk;         // u_k, phase velocities (m/s), K per particle
   FieldId<Vec3> u;          // mixture velocity u = sum_k alpha_k u_k (m/s)

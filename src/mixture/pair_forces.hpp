@@ -5,6 +5,7 @@
 #include <span>
 
 #include "core/parallel.hpp"
+#include "core/vec3_array.hpp"
 #include "kernels/cubic_spline.hpp"
 #include "neighbors/neighbor_list.hpp"
 
@@ -22,7 +23,7 @@ struct PairForceParams {
 // Pi_ij = - 2 eta / (rho_i + rho_j) min(0, u_ij . x_ij) / (x_ij . x_ij + eps h^2)
 // (Becker & Teschner 2007). Writes f_i = (F^p_i + F^v_i) / V_i.
 void computePairForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const PairForceParams& c,
-                       const NeighborList& neighbors, std::span<const Vec3> x, std::span<const Vec3> u,
+                       const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Vec3> u,
                        std::span<const Real> rho, std::span<const Real> p, std::span<const Real> V,
                        std::span<const Real> rhoM, std::span<Vec3> f);
 

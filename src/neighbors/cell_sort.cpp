@@ -5,8 +5,8 @@
 namespace mixsph {
 
 void CellSort::sort(const ExecutionPolicy& policy, const UniformGrid& grid, const Box& domain,
-                    std::span<const Vec3> x) {
-  const Index n = Index(x.size());
+                    ConstVec3ArrayView x) {
+  const Index n = x.size();
   const Index cells = grid.cellCount();
   const Index outside = cells;  // one extra bucket after the last cell
   key_.resize(n);

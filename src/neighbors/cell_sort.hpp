@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/parallel.hpp"
+#include "core/vec3_array.hpp"
 #include "neighbors/uniform_grid.hpp"
 
 namespace mixsph {
@@ -22,7 +23,7 @@ struct Box {
 
 class CellSort {
  public:
-  void sort(const ExecutionPolicy& policy, const UniformGrid& grid, const Box& domain, std::span<const Vec3> x);
+  void sort(const ExecutionPolicy& policy, const UniformGrid& grid, const Box& domain, ConstVec3ArrayView x);
 
   // New particle i is old particle order()[i]; only particles inside the domain.
   std::span<const Index> order() const { return {order_.data(), kept_}; }

@@ -2,36 +2,58 @@
 // Compact (CSR) neighbour lists: for each query particle i, the indices of the target
 // particles j with |x_i - x_j| < h, in increasing j. Built once per step and read by every
 // pass of the step. Storage is reused from step to step, so a step allocates nothing once
-// the particle count has settled.
+// the particle count has settled. kPadding valid indices follow the last list, so that the
+// vectorised neighbour loops (neighbor_lanes.hpp) may read a full group past any list's end.
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
 #include "core/parallel.hpp"
+#include "core/vec3_array.hpp"
 #include "neighbors/uniform_grid.hpp"
 
 namespace mixsph {
 
 class NeighborList {
  public:
+  static constexpr int kPadding = 8;
+
   // Neighbours of the query points among the targets. Targets must be sorted by cell of
   // `grid` with `targetCellStart` their cell ranges. With `excludeSelf`, query i and target
-  // i are the same particle and i is not its own neighbour.
-  void build(const ExecutionPolicy& policy, const UniformGrid& grid, Real h, std::span<const Vec3> query,
-             std::span<const Vec3> targets, std::span<const Index> targetCellStart, bool excludeSelf);
+  // i are the same particle and i is not its own neighbour. `cellsNearTargets`, if given,
+  // flags per cell whether any target lies in its 27-cell neighbourhood (targetsNearCells());
+  // queries in unflagged cells are skipped without a look at the targets.
+  void build(const ExecutionPolicy& policy, const UniformGrid& grid, Real h, ConstVec3ArrayView query,
+             ConstVec3ArrayView targets, std::span<const Index> targetCellStart, bool excludeSelf,
+             std::span<const std::uint8_t> cellsNearTargets = {});
 
   Index size() const { return Index(offsets_.size()) - 1; }
   std::span<const Index> operator[](Index i) const {
     return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
   }
   std::span<const Index> offsets() const { return offsets_; }
-  std::span<const Index> indices() const { return {indices_.data(), offsets_.back()}; }
+  const Index* rawIndices() const { return indices_.data(); }
   Index pairCount() const { return offsets_.back(); }
   std::size_t allocatedBytes() const { return (offsets_.capacity() + indices_.capacity()) * sizeof(Index); }
 
  private:
+  // The vectorised scan stores whole registers of 16 indices, running up to 15 entries past a
+  // list's end; the slack after the last list absorbs that.
+  static constexpr int kSlack = 16;
   std::vector<Index> offsets_{0};
-  std::vector<Index> indices_;
+  std::vector<Index> indices_ = std::vector<Index>(kSlack, 0);
 };
+
+// Per cell of `grid`: 1 if a target lies in the cell or one of its 26 neighbours.
+std::vector<std::uint8_t> targetsNearCells(const UniformGrid& grid, std::span<const Index> targetCellStart);
+
+// Appends to `out` the j in [begin, end) with |x - target_j|^2 < h2 and j != skip, in
+// increasing order; returns how many. Writes up to 16 entries (and up to end - begin) past
+// the last one kept: `out` must have room for max(end - begin, 16) more.
+// (Exposed for the test that checks the vectorised and the portable versions agree.)
+Index appendWithin(ConstVec3ArrayView targets, Index begin, Index end, const Vec3& x, Real h2, Index skip, Index* out);
+Index appendWithinPortable(ConstVec3ArrayView targets, Index begin, Index end, const Vec3& x, Real h2, Index skip,
+                           Index* out);
 
 }  // namespace mixsph

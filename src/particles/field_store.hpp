@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/parallel.hpp"
+#include "core/vec3_array.hpp"
 #include "core/vec3.hpp"
 
 namespace mixsph {
@@ -27,6 +28,11 @@ struct FieldId {
   bool valid() const { return slot != ~0u; }
 };
 
+// A 3-vector field stored as three Real columns (see vec3_array.hpp).
+struct Vec3FieldId {
+  FieldId<Real> x, y, z;
+};
+
 class FieldStore {
  public:
   // Adds a field of `components` values of T per particle; names are unique.
@@ -37,6 +43,15 @@ class FieldStore {
     field->resize(size_);
     fields_.push_back(std::move(field));
     return FieldId<T>{std::uint32_t(fields_.size() - 1)};
+  }
+
+  // Adds a 3-vector field as the columns name.x, name.y, name.z.
+  Vec3FieldId addColumns(const std::string& name, FieldRole role = FieldRole::State) {
+    return {add<Real>(name + ".x", 1, role), add<Real>(name + ".y", 1, role), add<Real>(name + ".z", 1, role)};
+  }
+  Vec3ArrayView get(Vec3FieldId id) { return {get(id.x).data(), get(id.y).data(), get(id.z).data(), size_}; }
+  ConstVec3ArrayView get(Vec3FieldId id) const {
+    return {get(id.x).data(), get(id.y).data(), get(id.z).data(), size_};
   }
 
   template <class T>

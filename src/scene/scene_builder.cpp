@@ -37,15 +37,17 @@ void checkClearOfWalls(const SampledScene& s, const Scene& scene, const std::vec
   const ExecutionPolicy policy;
   const UniformGrid grid(lo - Vec3d(spacing, spacing, spacing), hi + Vec3d(spacing, spacing, spacing), spacing);
   CellSort sort;
-  sort.sort(policy, grid, Box{lo - Vec3d(1, 1, 1), hi + Vec3d(1, 1, 1)}, s.walls.x);
-  std::vector<Vec3> sorted;
+  const Vec3Columns walls(s.walls.x);
+  sort.sort(policy, grid, Box{lo - Vec3d(1, 1, 1), hi + Vec3d(1, 1, 1)}, walls.view());
+  Vec3Columns sorted;
   std::vector<Index> wallOf;
   for (Index i : sort.order()) {
     sorted.push_back(s.walls.x[i]);
     wallOf.push_back(s.wallOf[i]);
   }
+  const Vec3Columns fluid(s.fluid.x);
   NeighborList close;
-  close.build(policy, grid, Real(0.5 * spacing), s.fluid.x, sorted, sort.cellStart(), false);
+  close.build(policy, grid, Real(0.5 * spacing), fluid.view(), sorted.view(), sort.cellStart(), false);
   for (Index i = 0; i < close.size(); ++i)
     if (!close[i].empty())
       throw InputError(where + ": " + schema::elementPath("fluid", blockOf[i]),
@@ -89,7 +91,7 @@ std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string&
   SampledScene s = sampleScene(scene, where);
   std::unique_ptr<BoundaryModel> walls;
   switch (scene.solver.boundary) {
-    case BoundaryMethod::Akinci: walls = std::make_unique<AkinciBoundary>(BoundaryParticles(std::move(s.walls)));
+    case BoundaryMethod::Akinci: walls = std::make_unique<AkinciBoundary>(BoundaryParticles(s.walls));
   }
   return std::make_unique<MixtureSolver>(scene.solver, PhaseTable(scene.phases), s.fluid, std::move(walls), policy);
 }

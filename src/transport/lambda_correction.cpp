@@ -7,7 +7,8 @@ namespace mixsph {
 void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
                                TransportReport& report) {
   const Index K = in.phases;
-  const Index n = Index(in.x.size());
+  const Index n = in.x.size();
+  const CubicSplineKernel kernel = *in.kernel;
   lambda_.assign(n, Real(1));
   negative_.resize(n);
   marked_.assign(n, 0);
@@ -15,7 +16,8 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
   // First prediction, lambda = 1 everywhere.
   dispatchPhaseCount(K, [&](auto KC) {
     forEachParticle(policy, n, [&](Index i) {
-      negative_[i] = predictParticle<KC>(in, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K]);
+      negative_[i] = predictParticle<KC>(in, kernel, i, [](Index) { return Real(1); },
+                                         &alphaNext[std::size_t(i) * K]);
     });
   });
   negativeList_.clear();
@@ -53,8 +55,8 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
       forEachParticle(policy, Index(dirtyList_.size()), [&](Index t) {
         const Index i = dirtyList_[t];
         const Real li = lambda[i];
-        negative_[i] = predictParticle<KC>(in, i, [&](Index j) { return std::min(li, lambda[j]); },
-                                           &alphaNext[std::size_t(i) * K]);
+        negative_[i] = predictParticle<KC>(
+            in, kernel, i, [&](Index j) { return std::min(li, lambda[j]); }, &alphaNext[std::size_t(i) * K]);
       });
     });
     // Only re-predicted particles can have changed sign.

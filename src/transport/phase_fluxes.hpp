@@ -11,7 +11,9 @@
 #include <span>
 
 #include "core/parallel.hpp"
+#include "core/vec3_array.hpp"
 #include "kernels/cubic_spline.hpp"
+#include "neighbors/neighbor_lanes.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "particles/phase_table.hpp"
 
@@ -24,60 +26,51 @@ struct TransportInputs {
   Real epsH2 = 0;                      // eps h^2
   const CubicSplineKernel* kernel = nullptr;
   const NeighborList* neighbors = nullptr;
-  std::span<const Vec3> x;             // positions the fluxes are evaluated at
+  ConstVec3ArrayView x;                // positions the fluxes are evaluated at
   std::span<const Real> alpha;         // alpha^n, K per particle
   std::span<const Vec3> drift;         // alpha_k u_mk, K per particle
 };
 
-// Visits the fluxes of particle i with each neighbour: visit(j, Tm, Td) with Tm[k], Td[k]
-// the fluxes T_m,ij and T_d,ij of phase k (volume fraction per second into i). KC is the
-// phase count if known at compile time, else 0 (dispatchPhaseCount).
-template <Index KC, class Visit>
-inline void forEachPairFlux(const TransportInputs& in, Index i, Visit&& visit) {
-  const Index K = phaseCount<KC>(in.phases);
-  const CubicSplineKernel kernel = *in.kernel;  // a local copy stays in registers
-  const Real h2 = kernel.supportRadius2();
-  const Real twoCdV0 = Real(2) * in.diffusion * in.V0;
-  const Vec3 xi = in.x[i];
-  const Real* ai = &in.alpha[std::size_t(i) * K];
-  const Vec3* qi = &in.drift[std::size_t(i) * K];
-  Real Tm[KC ? KC : kMaxPhases], Td[KC ? KC : kMaxPhases];
-  for (Index j : (*in.neighbors)[i]) {
-    const Vec3 x_ij = xi - in.x[j];
-    const Real r2 = squaredNorm(x_ij);
-    if (r2 >= h2) continue;  // the list was built before advection
-    const Real g = kernel.gradFactor(std::sqrt(r2));
-    const Vec3 gradW = x_ij * g;
-    const Real d = twoCdV0 * (r2 * g) / (r2 + in.epsH2);  // x_ij . grad W = r^2 g
-    const Real* aj = &in.alpha[std::size_t(j) * K];
-    const Vec3* qj = &in.drift[std::size_t(j) * K];
-    for (Index k = 0; k < K; ++k) {
-      Tm[k] = -in.V0 * dot(qi[k] + qj[k], gradW);
-      Td[k] = d * (ai[k] - aj[k]);
-    }
-    visit(j, Tm, Td);
-  }
+// What a pair's fluxes share across phases: grad W_ij and the diffusion factor
+// 2 C_d V0 (x_ij . grad W_ij) / (x_ij . x_ij + eps h^2). Zero beyond the support radius, so
+// pairs that separated since the list was built contribute nothing.
+struct FluxGeometry {
+  Vec3 gradW;
+  Real diffusion;
+};
+inline FluxGeometry fluxGeometry(const CubicSplineKernel& kernel, Real twoCdV0, Real epsH2, const Vec3& x_ij) {
+  const Real r2 = squaredNorm(x_ij);
+  const Real g = kernel.gradFactor(std::sqrt(r2));
+  return {x_ij * g, twoCdV0 * (r2 * g) / (r2 + epsH2)};  // x_ij . grad W = r^2 g
 }
-
-}  // namespace mixsph
-
-namespace mixsph {
 
 // Eq. 20 for one particle: alpha~_k,i = alpha^n_k,i + dt sum_j w_ij (T_m,ij + T_d,ij), with the
 // pair weight w_ij = weight(j) (lambda_ij; 1 without correction). Writes the K predictions to
-// `out` and returns whether any is negative.
+// `out` and returns whether any is negative. KC is the phase count if known at compile time,
+// else 0 (dispatchPhaseCount).
 template <Index KC, class Weight>
-inline bool predictParticle(const TransportInputs& in, Index i, Weight&& weight, Real* out) {
+inline bool predictParticle(const TransportInputs& in, const CubicSplineKernel& kernel, Index i, Weight&& weight,
+                            Real* out) {
   const Index K = phaseCount<KC>(in.phases);
-  Real acc[KC ? KC : kMaxPhases] = {};
-  forEachPairFlux<KC>(in, i, [&](Index j, const Real* Tm, const Real* Td) {
-    const Real w = weight(j);
-    for (Index k = 0; k < K; ++k) acc[k] += w * (Tm[k] + Td[k]);
+  const Real twoCdV0 = Real(2) * in.diffusion * in.V0, V0 = in.V0, epsH2 = in.epsH2;
+  const Vec3 xi = in.x[i];
+  const Real* alpha = in.alpha.data();
+  const Vec3* q = in.drift.data();
+  Real acc[KC ? KC : kMaxPhases][kLanes] = {};
+  // Neighbour offsets in 32-bit arithmetic (j K < 2^32 for any scene that fits in memory):
+  // vector gathers take 32-bit indices.
+  forEachNeighborLane(*in.neighbors, i, [&](int t, Index j, Real w) {
+    const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
+    const Real wij = w * weight(j);
+    for (Index k = 0; k < K; ++k) {
+      const Real Tm = -V0 * dot(q[std::size_t(i) * K + k] + q[j * K + k], geo.gradW);
+      const Real Td = geo.diffusion * (alpha[std::size_t(i) * K + k] - alpha[j * K + k]);
+      acc[k][t] += wij * (Tm + Td);
+    }
   });
   bool negative = false;
-  const Real* ai = &in.alpha[std::size_t(i) * K];
   for (Index k = 0; k < K; ++k) {
-    out[k] = ai[k] + in.dt * acc[k];
+    out[k] = alpha[std::size_t(i) * K + k] + in.dt * laneSum(acc[k]);
     negative |= out[k] < Real(0);
   }
   return negative;

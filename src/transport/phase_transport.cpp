@@ -32,9 +32,10 @@ std::unique_ptr<TransportScheme> makeTransportScheme(const TransportParams& para
 
 void predictUnscaled(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext) {
   const Index K = in.phases;
+  const CubicSplineKernel kernel = *in.kernel;
   dispatchPhaseCount(K, [&](auto KC) {
-    forEachParticle(policy, Index(in.x.size()), [&](Index i) {
-      predictParticle<KC>(in, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K]);
+    forEachParticle(policy, in.x.size(), [&](Index i) {
+      predictParticle<KC>(in, kernel, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K]);
     });
   });
 }

@@ -1,0 +1,42 @@
+#pragma once
+// Neighbour loops that the compiler vectorises. A particle's neighbours are visited kLanes
+// at a time; the body receives its lane t, the neighbour j and a weight w that is 1 for a
+// real neighbour and 0 for the padding of the last group (whose j is still a valid index, so
+// every load stays unconditional and the loop vectorises with gathers). Bodies accumulate
+// into per-lane arrays, summed at the end by laneSum(): a fixed order, the same for any
+// thread count.
+//
+// Bodies must stay finite for any pair of particles, j == i included (padding may repeat
+// i): the kernels and regularised denominators used here are.
+
+#include <algorithm>
+
+#include "core/vec3.hpp"
+#include "neighbors/neighbor_list.hpp"
+
+namespace mixsph {
+
+inline constexpr int kLanes = NeighborList::kPadding;
+
+template <class Body>
+inline void forEachNeighborLane(const NeighborList& list, Index i, Body&& body) {
+  const Index begin = list.offsets()[i], n = list.offsets()[i + 1] - begin;
+  const Index* nb = list.rawIndices() + begin;
+  for (Index base = 0; base < n; base += kLanes) {
+    const int m = int(std::min<Index>(kLanes, n - base));
+    const Index* group = nb + base;
+    for (int t = 0; t < kLanes; ++t) body(t, group[t], t < m ? Real(1) : Real(0));
+  }
+}
+
+inline Real laneSum(const Real (&v)[kLanes]) {
+  Real s = 0;
+  for (int t = 0; t < kLanes; ++t) s += v[t];
+  return s;
+}
+
+inline Vec3 laneSum(const Real (&x)[kLanes], const Real (&y)[kLanes], const Real (&z)[kLanes]) {
+  return {laneSum(x), laneSum(y), laneSum(z)};
+}
+
+}  // namespace mixsph
