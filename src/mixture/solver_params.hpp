@@ -48,8 +48,8 @@ struct SolverParams {
   double timeStep = 1e-4;        // dt (s), resolved from the scene's step or CFL factor
   double speedOfSound = 88.5;    // c_s (m/s)
   double stiffness = 0.0;        // kappa (Pa per kg/m^3); 0: c_s^2 / 7
-  double viscosity = 0.05;       // eta of the artificial viscosity, Eq. 14 (m^2/s)
-  double wallViscosity = 0.0;    // eta used against walls (wall friction), m^2/s
+  double viscosity = 0.02;       // eta of the artificial viscosity, Eq. 14 (m^2/s)
+  double wallViscosity = 0.02;   // eta against walls: friction, and damping of wall impacts (m^2/s)
   Vec3d gravity{0.0, -9.81, 0.0};
   MixtureModel model = MixtureModel::Dynamic;
   PressureSolver pressure = PressureSolver::Wcsph;

@@ -31,7 +31,7 @@ struct WallSpec {
   std::string type = "tank";
   Vec3d min, max;                       // box corners (m): the fluid side of a container
   std::vector<std::string> open{"+y"};  // container faces left open (tank only)
-  int layers = 1;                       // boundary particle layers
+  int layers = 2;                       // boundary particle layers (a second layer stops splashes)
 };
 
 struct OutputSpec {

@@ -125,7 +125,10 @@ void validateRelations(Scene& s) {
   // The grid of the neighbour search must stay of a sensible size.
   double cells = 1;
   for (int d = 0; d < 3; ++d) cells *= (s.domain.hi[d] - s.domain.lo[d]) / h + 3;
-  check(cells < 2e9, "domain", "too large for the particle spacing (" + schema::dump(Json(cells)) + " grid cells)");
+  // (The grid costs 5 bytes a cell, swept every step.)
+  check(cells < 1e8, "domain",
+        "too large for the particle spacing: " + schema::dump(Json(cells)) +
+            " neighbour-grid cells of the support radius, at most 1e8");
 }
 
 }  // namespace
@@ -146,9 +149,11 @@ void applyOverride(Json& doc, const std::string& assignment) {
     if (node->is_array()) {
       if (!isIndex(part)) throw InputError("--set " + assignment, "\"" + part + "\" is not an index of an array");
       const std::size_t idx = std::stoul(part);
-      if (idx >= node->size())
+      if (idx > node->size())
         throw InputError("--set " + assignment, "index " + part + " is past the end (" +
-                                                    std::to_string(node->size()) + " items)");
+                                                    std::to_string(node->size()) + " items; " +
+                                                    std::to_string(node->size()) + " appends one)");
+      if (idx == node->size()) node->push_back(nullptr);
       node = &(*node)[idx];
     } else {
       if (node->is_null()) *node = Json::object();

@@ -13,7 +13,8 @@ namespace mixsph {
 
 // Applies "path=value" to a scene document. The path is dotted, with array indices as
 // [i] or .i ("phases[0].density", "model.drag.coefficient"); the value is JSON if it parses
-// as JSON, a string otherwise. Missing objects along the path are created.
+// as JSON, a string otherwise. Missing objects along the path are created; the index one
+// past the end of an array appends to it.
 void applyOverride(schema::Json& doc, const std::string& assignment);
 
 // Validates a document and resolves what depends on several values (the time step, the

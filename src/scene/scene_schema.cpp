@@ -62,7 +62,8 @@ Object<Scene> buildSceneSchema() {
       .number("viscosity", &SolverParams::viscosity,
               {.unit = "m^2/s", .doc = "eta of the artificial viscosity (Eq. 14).", .min = 0})
       .number("wall_viscosity", &SolverParams::wallViscosity,
-              {.unit = "m^2/s", .doc = "eta of the same viscosity against walls (wall friction); 0 = free slip.",
+              {.unit = "m^2/s", .doc = "eta of the same viscosity against walls: wall friction, and the damping that "
+                                    "keeps fast particles from piercing walls at large time steps; 0 = free slip.",
                .min = 0})
       .vector3("gravity", &SolverParams::gravity, {.unit = "m/s^2", .doc = "Gravitational acceleration g."})
       .object("drag", &SolverParams::drag, drag, {.doc = "Inter-phase drag."})

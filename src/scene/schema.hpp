@@ -297,6 +297,7 @@ class Object {
     for (const Member& mem : members_) {
       std::string def = mem.required ? "required" : dump(mem.write(defaults));
       if (def == "null") def = "unset";
+      if (mem.document && !mem.required) def = "see below";
       section.fields.push_back({mem.key, mem.type, mem.unit, def, mem.range, mem.doc});
     }
     out.push_back(std::move(section));

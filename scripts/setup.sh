@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs what mixsph needs to build and test, from Debian's packages (Debian 12).
+# Safe to run again: apt-get skips what is already installed.
+set -euo pipefail
+
+packages=(
+  g++ cmake make git            # toolchain
+  nlohmann-json3-dev            # scene files
+  libcli11-dev                  # command line
+  libgtest-dev libgmock-dev     # tests
+  libbenchmark-dev              # bench/
+  python3                       # small test helpers
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all packages present"
+  exit 0
+fi
+echo "setup: installing ${missing[*]}"
+if [ "$(id -u)" -eq 0 ]; then SUDO=(); else SUDO=(sudo); fi
+export DEBIAN_FRONTEND=noninteractive
+"${SUDO[@]}" apt-get update -qq
+"${SUDO[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

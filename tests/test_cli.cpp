@@ -1,0 +1,157 @@
+// The mixsph program as a user runs it: exit statuses, what it writes, and what it does not.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "scene/schema.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using mixsph::schema::Json;
+
+namespace {
+
+const char* kTiny = R"({
+  "name": "tiny",
+  "phases": [ {"name": "light", "density": 500}, {"name": "heavy", "density": 1000} ],
+  "particles": {"spacing": 0.01},
+  "time": {"step": 1e-4, "end": 0.01, "frame_rate": 400},
+  "model": {"drag": {"coefficient": 10, "integration": "explicit"}, "transport": {"correction": "lambda"}},
+  "domain": {"min": [0, 0, 0], "max": [0.1, 0.15, 0.1]},
+  "fluid": [ {"type": "box", "min": [0, 0, 0], "max": [0.1, 0.05, 0.1], "fractions": [0.5, 0.5]} ],
+  "walls": [ {"type": "tank", "min": [0, 0, 0], "max": [0.1, 0.15, 0.1], "open": []} ]
+})";
+
+struct Outcome {
+  int status;
+  std::string output;
+};
+
+// Runs the program with `args` in a fresh temporary folder, capturing its output.
+Outcome runProgram(const std::string& args) {
+  const std::string log = ::testing::TempDir() + "cli.log";
+  const int raw = std::system((mixsph::test::binary() + " " + args + " > " + log + " 2>&1").c_str());
+  std::ifstream in(log);
+  std::stringstream s;
+  s << in.rdbuf();
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, s.str()};
+}
+
+std::string writeScene(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string freshDir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / name;
+  fs::remove_all(dir);
+  return dir.string();
+}
+
+}  // namespace
+
+TEST(Cli, RunWritesStatisticsFramesAndSummary) {
+  const std::string scene = writeScene("tiny.json", kTiny), out = freshDir("tiny-out");
+  const Outcome r = runProgram("run " + scene + " --out " + out + " --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream stats(out + "/stats.csv");
+  std::string header, row;
+  std::getline(stats, header);
+  EXPECT_EQ(header,
+            "frame,step,time,n_fluid,dt,max_speed,mean_density_error,max_density_error,volume_0,volume_rel_error_0,"
+            "min_alpha_0,volume_1,volume_rel_error_1,min_alpha_1,ms_neighbors,ms_density,ms_momentum,ms_transport,"
+            "ms_step");
+  int rows = 0;
+  while (std::getline(stats, row)) ++rows;
+  // 100 steps of 0.1 ms at 400 frames/s: frame 0 and four more.
+  EXPECT_EQ(rows, 5);
+  for (int f = 0; f < 5; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/frames/frame_%05d.ply", f);
+    EXPECT_TRUE(fs::exists(out + name)) << name;
+  }
+  std::ifstream summaryFile(out + "/summary.json");
+  const Json summary = Json::parse(summaryFile);
+  EXPECT_EQ(summary["status"], "completed");
+  EXPECT_EQ(summary["particles"]["fluid_initial"], 500);
+  EXPECT_LT(summary["max_volume_rel_error"]["light"].get<double>(), 1e-4);
+  EXPECT_EQ(summary["parameters"]["model"]["drag"]["integration"], "explicit");
+  EXPECT_TRUE(summary["mixsph"].contains("commit"));
+  EXPECT_TRUE(fs::exists(out + "/scene.json"));
+  // No temporary files are left behind.
+  for (const auto& e : fs::recursive_directory_iterator(out)) EXPECT_NE(e.path().extension(), ".part");
+}
+
+TEST(Cli, OverridesAndStepLimitsApply) {
+  const std::string scene = writeScene("tiny.json", kTiny), out = freshDir("tiny-set");
+  const Outcome r = runProgram("run " + scene + " --out " + out + " --quiet --steps 3 --threads 1 --set model.drag.integration=implicit");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream summaryFile(out + "/summary.json");
+  const Json summary = Json::parse(summaryFile);
+  EXPECT_EQ(summary["steps"], 3);
+  EXPECT_EQ(summary["threads"], 1);
+  EXPECT_EQ(summary["parameters"]["model"]["drag"]["integration"], "implicit");
+}
+
+TEST(Cli, BadInputExitsWithStatusTwoAndWritesNothing) {
+  const std::string out = freshDir("bad-out");
+  Json doc = Json::parse(kTiny);
+  doc["phases"][0]["density"] = -5;
+  const Outcome bad = runProgram("run " + writeScene("bad.json", doc.dump()) + " --out " + out);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("phases[0].density: must be > 0"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(out));
+
+  const Outcome missing = runProgram("run /nonexistent.json --out " + out);
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.output.find("/nonexistent.json: cannot open the scene file"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out));
+
+  const Outcome badSet = runProgram("run " + writeScene("tiny.json", kTiny) + " --out " + out + " --set model.drag.integration=fast");
+  EXPECT_EQ(badSet.status, 2);
+  EXPECT_NE(badSet.output.find("model.drag.integration: unknown value \"fast\""), std::string::npos);
+  EXPECT_FALSE(fs::exists(out));
+
+  Json inWall = Json::parse(kTiny);
+  inWall["walls"].push_back({{"type", "solid_box"}, {"min", {0.02, 0.0, 0.02}}, {"max", {0.05, 0.03, 0.05}}});
+  const Outcome overlap = runProgram("run " + writeScene("overlap.json", inWall.dump()) + " --out " + out);
+  EXPECT_EQ(overlap.status, 2);
+  EXPECT_NE(overlap.output.find("fluid[0]: fluid starts inside walls[1]"), std::string::npos) << overlap.output;
+  EXPECT_FALSE(fs::exists(out));
+
+  const Outcome badOption = runProgram("run " + writeScene("tiny.json", kTiny) + " --out " + out + " --frobnicate");
+  EXPECT_EQ(badOption.status, 2);
+}
+
+TEST(Cli, ABlowUpExitsWithStatusThreeAndKeepsTheFramesBefore) {
+  // A time step 30 times too large diverges within a few frames.
+  Json doc = Json::parse(kTiny);
+  doc["time"] = {{"step", 3e-3}, {"end", 0.3}, {"frame_rate", 300}};
+  const std::string out = freshDir("blowup-out");
+  const Outcome r = runProgram("run " + writeScene("blowup.json", doc.dump()) + " --out " + out);
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("blew up at step"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("particle"), std::string::npos);
+  std::ifstream summaryFile(out + "/summary.json");
+  const Json summary = Json::parse(summaryFile);
+  EXPECT_EQ(summary["status"], "blew up");
+  EXPECT_TRUE(fs::exists(out + "/frames/frame_00000.ply"));
+  // Every frame written is complete and finite: the frames stop before the blow-up.
+  std::ifstream stats(out + "/stats.csv");
+  std::string line;
+  std::getline(stats, line);
+  while (std::getline(stats, line)) EXPECT_EQ(line.find("nan"), std::string::npos) << line;
+}
+
+TEST(Cli, CheckPrintsTheResolvedScene) {
+  const Outcome r = runProgram("check " + writeScene("tiny.json", kTiny));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Json resolved = Json::parse(r.output);
+  EXPECT_EQ(resolved["model"]["transport"]["max_iterations"], 2);
+}
