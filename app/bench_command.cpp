@@ -42,6 +42,7 @@ int benchCommand(const BenchArgs& args) {
     const double rssBefore = peakRssBytes();
     Simulation sim(scenes[s], args.scenes[s], ExecutionPolicy{args.threads});
     MixtureSolver& solver = sim.solver();
+    while (solver.time() + 0.5 * solver.params().timeStep < args.from) solver.step();
     for (int i = 0; i < args.warmup; ++i) solver.step();
     std::vector<double> nb, de, mo, tr, st;
     for (int i = 0; i < args.steps; ++i) {
@@ -74,6 +75,7 @@ int benchCommand(const BenchArgs& args) {
                         {"solver_bytes_per_particle", double(solver.allocatedBytes()) / n},
                         {"threads", resolvedThreadCount(solver.policy())},
                         {"steps", args.steps},
+                        {"from_time", args.from},
                         {"warmup", args.warmup},
                         {"precision", build::precision()},
                         {"native_tuning", build::nativeTuning()}};

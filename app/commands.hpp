@@ -24,6 +24,7 @@ int runCommand(const RunArgs& args);
 struct BenchArgs {
   std::vector<std::string> scenes;
   int steps = 50, warmup = 10, threads = 0;
+  double from = 0;  // simulated time to reach, untimed, before the warm-up
   std::vector<std::string> sets;
   bool json = false;
 };

@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
   benchCmd->add_option("scenes", bench.scenes, "Scene files")->required();
   benchCmd->add_option("--steps", bench.steps, "Timed steps")->check(CLI::PositiveNumber);
   benchCmd->add_option("--warmup", bench.warmup, "Untimed steps first")->check(CLI::NonNegativeNumber);
+  benchCmd->add_option("--from", bench.from, "Simulate to this time (s) first, untimed (e.g. into a splash)")
+      ->check(CLI::NonNegativeNumber);
   benchCmd->add_option("--threads", bench.threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
   benchCmd->add_option("--set", bench.sets, "Override a scene value: path=value (repeatable)");
   benchCmd->add_flag("--json", bench.json, "Print JSON instead of a table row");

@@ -93,7 +93,7 @@ void BM_NeighborList(benchmark::State& state) {
   CellSort sort;
   sort.sort(s.policy(), grid, s.params().domain, x);  // already sorted: identity order
   NeighborList list;
-  for (auto _ : state) list.build(s.policy(), grid, Real(h), x, x, sort.cellStart(), true);
+  for (auto _ : state) list.buildSorted(s.policy(), grid, Real(h), x, sort.cellStart(), x, sort.cellStart(), true);
   report(state, s.particleCount());
   state.counters["pairs/particle"] = double(list.pairCount()) / s.particleCount();
 }
@@ -116,7 +116,7 @@ void BM_PairForces(benchmark::State& state) {
   const PairForceParams c{Real(0.02), Real(0.01) * h * h, Real(s.params().restVolume())};
   for (auto _ : state)
     computePairForces(s.policy(), s.kernel(), c, s.neighbors(), st.get(f.x), st.get(f.u), st.get(f.rho),
-                      st.get(f.p), st.get(f.V), st.get(f.rhoM), force);
+                      st.get(f.p), st.get(f.rhoM), force);
   report(state, s.particleCount());
 }
 

@@ -33,7 +33,7 @@ void computeForces(Cloud& c, const CubicSplineKernel& W, Real eta) {
   c.f.assign(n, Vec3{});
   const Real h = W.supportRadius();
   computePairForces({}, W, PairForceParams{eta, Real(0.01) * h * h, Real(1e-6)}, c.neighbors, c.x.view(), c.u, c.rho,
-                    c.p, c.V, c.rhoM, c.f);
+                    c.p, c.rhoM, c.f);
 }
 
 }  // namespace
@@ -93,8 +93,8 @@ TEST(PairForces, ConserveMomentumInARandomCloud) {
     c.u.push_back({vel(rng), vel(rng), vel(rng)});
     c.rho.push_back(den(rng));
     c.p.push_back(pr(rng));
-    c.V.push_back(Real(1e-6) * Real(1000) / c.rho.back());
     c.rhoM.push_back(Real(1000));
+    c.V.push_back(Real(1e-6) * c.rhoM.back() / c.rho.back());
   }
   computeForces(c, W, Real(0.05));
   // F_i = V_i f_i; pairwise antisymmetric forces sum to zero.

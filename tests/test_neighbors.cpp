@@ -169,3 +169,45 @@ TEST(NeighborList, IsPaddedWithValidIndicesAfterTheLastList) {
   ASSERT_EQ(list.pairCount(), 2u);
   for (int k = 0; k < NeighborList::kPadding; ++k) EXPECT_LT(list.rawIndices()[list.pairCount() + k], s.x.size());
 }
+
+TEST(NeighborList, SortedBuildEqualsBruteForceIncludingOverfullNeighbourhoods) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(0.f, 0.3f), dense(0.14f, 0.16f);
+  std::vector<Vec3> x(3000);
+  for (Vec3& p : x) p = {u(rng), u(rng), u(rng)};
+  // A cluster far denser than a fluid: its neighbourhoods overflow the candidate buffer.
+  for (int k = 0; k < 1500; ++k) x.push_back({dense(rng), dense(rng), dense(rng)});
+  const Real h = 0.04f;
+  const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(0.3, 0.3, 0.3), h);
+  const SortedSet s = sortByCell(grid, Box{{0, 0, 0}, {0.3, 0.3, 0.3}}, x);
+  NeighborList list;
+  list.buildSorted({}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
+  EXPECT_EQ(fromList(list, s.id), bruteForce(x, h));
+  for (Index i = 0; i < list.size(); ++i) EXPECT_TRUE(std::is_sorted(list[i].begin(), list[i].end()));
+  // Two threads give the same lists.
+  NeighborList two;
+  two.buildSorted(ExecutionPolicy{2}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
+  EXPECT_TRUE(std::equal(list.offsets().begin(), list.offsets().end(), two.offsets().begin()));
+  EXPECT_TRUE(std::equal(list.rawIndices(), list.rawIndices() + list.pairCount(), two.rawIndices()));
+}
+
+TEST(NeighborList, SortedBuildAgainstAnotherSortedSet) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<float> u(0.f, 0.2f);
+  std::vector<Vec3> targets(1500), query(800);
+  for (Vec3& p : targets) p = {u(rng), u(rng), u(rng)};
+  for (Vec3& p : query) p = {u(rng), u(rng), u(rng)};
+  const Real h = 0.025f;
+  const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(0.2, 0.2, 0.2), h);
+  const Box box{{0, 0, 0}, {0.2, 0.2, 0.2}};
+  const SortedSet t = sortByCell(grid, box, targets), q = sortByCell(grid, box, query);
+  NeighborList list;
+  list.buildSorted({}, grid, h, q.x.view(), q.cellStart, t.x.view(), t.cellStart, false);
+  for (Index i = 0; i < q.x.size(); ++i) {
+    std::set<Index> expected, found;
+    for (Index j = 0; j < targets.size(); ++j)
+      if (squaredNorm(query[q.id[i]] - targets[j]) < h * h) expected.insert(j);
+    for (Index j : list[i]) found.insert(t.id[j]);
+    EXPECT_EQ(found, expected) << "query " << i;
+  }
+}

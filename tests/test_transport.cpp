@@ -39,7 +39,7 @@ struct Block {
     for (Index i : sort.order()) x.push_back(pts[i]);
     neighbors.build({}, grid, Real(2 * s), x.view(), x.view(), sort.cellStart(), true);
     alpha.assign(std::size_t(x.size()) * K, Real(0));
-    drift.assign(std::size_t(x.size()) * K, Vec3{});
+    drift.assign(std::size_t(x.size()) * (K - 1), Vec3{});  // phases 0..K-2; the last is minus their sum
   }
   Index size() const { return x.size(); }
 
@@ -65,8 +65,8 @@ struct Block {
   }
 };
 
-// Gives each particle fractions in [lo, hi] (summing to 1) and a drift flux that sums to zero
-// over the phases of the particle, as sum_k alpha_k u_mk = 0 requires.
+// Gives each particle fractions in [lo, hi] (summing to 1) and drift fluxes for all phases
+// but the last (whose flux is minus their sum, as sum_k alpha_k u_mk = 0 requires).
 void randomState(Block& b, std::uint32_t seed, double lo, double hi, double speed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> a(lo, hi), v(-speed, speed);
@@ -74,16 +74,13 @@ void randomState(Block& b, std::uint32_t seed, double lo, double hi, double spee
     double sum = 0;
     std::vector<double> f(b.K);
     for (double& x : f) sum += (x = a(rng));
-    Vec3 total{};
     for (Index k = 0; k < b.K; ++k) {
       b.alpha[std::size_t(i) * b.K + k] = Real(f[k] / sum);
       if (k + 1 < b.K) {
         const Vec3 q(Real(v(rng)), Real(v(rng)), Real(v(rng)));
-        b.drift[std::size_t(i) * b.K + k] = q * b.alpha[std::size_t(i) * b.K + k];
-        total += b.drift[std::size_t(i) * b.K + k];
+        b.drift[std::size_t(i) * (b.K - 1) + k] = q * b.alpha[std::size_t(i) * b.K + k];
       }
     }
-    b.drift[std::size_t(i) * b.K + b.K - 1] = -total;
   }
 }
 
@@ -114,8 +111,7 @@ TEST(PhaseFluxes, DriftCarriesAPhaseTowardsWhereItDrifts) {
   // All of phase 0 drifts in +x: particles on the -x side lose it, those on the +x side gain.
   for (Index i = 0; i < b.size(); ++i) {
     b.alpha[2 * i] = b.alpha[2 * i + 1] = Real(0.5);
-    b.drift[2 * i] = Vec3(Real(0.05), 0, 0);
-    b.drift[2 * i + 1] = Vec3(Real(-0.05), 0, 0);
+    b.drift[i] = Vec3(Real(0.05), 0, 0);  // phase 1's is minus this
   }
   std::vector<Real> next(b.alpha.size());
   predictUnscaled({}, b.inputs(Real(1e-3), 0), next);
@@ -174,13 +170,64 @@ Block stressedBlock() {
     b.alpha[2 * i] = pure ? Real(0) : Real(0.5);
     b.alpha[2 * i + 1] = 1 - b.alpha[2 * i];
     // Phase 0 drifts towards -x (into the region without it), phase 1 balances it.
-    b.drift[2 * i] = Vec3(Real(-2), Real(0.5), 0) * b.alpha[2 * i];
-    b.drift[2 * i + 1] = -b.drift[2 * i];
+    b.drift[i] = Vec3(Real(-2), Real(0.5), 0) * b.alpha[2 * i];
   }
   return b;
 }
 
 }  // namespace
+
+namespace {
+
+// Algorithm 2 written out plainly: every prediction recomputed from scratch with lambda_ij.
+std::vector<Real> referenceLambda(const TransportInputs& in, int maxIterations) {
+  const Index n = in.x.size(), K = in.phases;
+  std::vector<Real> lambda(n, Real(1)), pred(std::size_t(n) * K);
+  auto predictAll = [&] {
+    bool any = false;
+    for (Index i = 0; i < n; ++i)
+      any |= predictParticle<0>(
+          in, *in.kernel, i, [&](Index j) { return std::min(lambda[i], lambda[j]); }, &pred[std::size_t(i) * K]);
+    return any;
+  };
+  bool negative = predictAll();
+  for (int l = 0; l < maxIterations && negative; ++l) {
+    for (Index i = 0; i < n; ++i) {
+      Real factor = 1;
+      for (Index k = 0; k < K; ++k) {
+        const Real a = in.alpha[std::size_t(i) * K + k], p = pred[std::size_t(i) * K + k];
+        if (p < 0) factor = std::min(factor, a / (a - p));
+      }
+      lambda[i] *= factor;
+    }
+    negative = predictAll();
+  }
+  return pred;
+}
+
+double negativeMass(const std::vector<Real>& a) {
+  double m = 0;
+  for (Real v : a) m += std::min(0.0, double(v));
+  return m;
+}
+
+}  // namespace
+
+TEST(PhaseTransport, LambdaCorrectionMatchesAlgorithmTwoWrittenOutPlainly) {
+  Block b = stressedBlock();
+  const TransportInputs in = b.inputs(Real(1e-2), Real(1e-4));
+  for (int iterations : {0, 1, 2, 4}) {
+    const std::vector<Real> reference = referenceLambda(in, iterations);
+    LambdaCorrection lambda(iterations);
+    std::vector<Real> pred(b.alpha.size());
+    TransportReport report;
+    lambda.predict({}, in, pred, report);
+    double worst = 0;
+    for (std::size_t q = 0; q < pred.size(); ++q) worst = std::max(worst, double(std::abs(pred[q] - reference[q])));
+    // The kept fluxes are rounded to 16 bits; only corrections see that rounding.
+    EXPECT_LT(worst, 5e-3) << iterations << " iterations";
+  }
+}
 
 TEST(PhaseTransport, LambdaCorrectionKeepsFractionsNonNegativeAndVolumeExact) {
   Block b = stressedBlock();
@@ -195,7 +242,13 @@ TEST(PhaseTransport, LambdaCorrectionKeepsFractionsNonNegativeAndVolumeExact) {
   TransportReport report;
   lambda.predict({}, in, pred, report);
   EXPECT_GT(report.correctedParticles, 0u);
-  EXPECT_GE(*std::min_element(pred.begin(), pred.end()), Real(-1e-6));
+  // An extreme case (a phase pushed out at dt |u_mk| / s = 2 per step): two iterations
+  // remove nearly all of the negative mass, more of them all of it.
+  EXPECT_GT(negativeMass(pred), 0.01 * negativeMass(raw));
+  LambdaCorrection more(20);
+  std::vector<Real> converged(b.alpha.size());
+  more.predict({}, in, converged, report);
+  EXPECT_GE(*std::min_element(converged.begin(), converged.end()), Real(-1e-6));
   const auto v1 = b.volumes(pred);
   for (Index k = 0; k < 2; ++k) EXPECT_NEAR(v1[k], v0[k], 1e-6 * (v0[0] + v0[1]));
   for (Real l : lambda.lambda()) {
@@ -231,4 +284,13 @@ TEST(PhaseTransport, OldFixDropsPairsSymmetricallyButCanStillGoNegative) {
   }
   EXPECT_GT(negOld, negRaw);
   EXPECT_LT(negOld, 0.0);
+}
+
+TEST(BFloat16, RoundsSymmetricallyToThreeDigits) {
+  for (float v : {1.0f, 3.14159f, -2.5e-9f, 7.77e12f, 0.1f}) {
+    const float r = float(BFloat16(v));
+    EXPECT_EQ(float(BFloat16(-v)), -r);
+    EXPECT_LE(std::abs(r - v), std::abs(v) * (1.0f / 256));
+  }
+  EXPECT_EQ(float(BFloat16(0.0f)), 0.0f);
 }

@@ -18,7 +18,7 @@ class AkinciBoundary final : public BoundaryModel {
   void prepare(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
                        Real spacing) override;
   void findNeighbors(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
-                     ConstVec3ArrayView x) override;
+                     ConstVec3ArrayView x, std::span<const Index> fluidCellStart) override;
   void addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, ConstVec3ArrayView x,
                   std::span<Real> ratio) const override;
   void addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,

@@ -22,9 +22,10 @@ class BoundaryModel {
   // Once, before the first step: the grid the fluid is searched with.
   virtual void prepare(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
                        Real spacing) = 0;
-  // Every step, after the fluid is sorted: which wall samples each fluid particle sees.
+  // Every step, after the fluid is sorted (fluidCellStart: its cell ranges in `grid`): which
+  // wall samples each fluid particle sees.
   virtual void findNeighbors(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
-                             ConstVec3ArrayView x) = 0;
+                             ConstVec3ArrayView x, std::span<const Index> fluidCellStart) = 0;
   // Adds the walls' share of rho_i / rho_m,i.
   virtual void addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, ConstVec3ArrayView x,
                           std::span<Real> ratio) const = 0;

@@ -41,11 +41,11 @@ struct WallSamples {
 class BoundaryParticles {
  public:
   BoundaryParticles() = default;
-  explicit BoundaryParticles(const WallSamples& samples)
-      : x_(samples.x), v_(samples.x.size()), volume_(samples.volume) {}
+  explicit BoundaryParticles(WallSamples samples) : x_(samples.x), volume_(std::move(samples.volume)) {}
 
   Index size() const { return x_.size(); }
   ConstVec3ArrayView positions() const { return x_.view(); }
+  // Velocities of moving walls; empty while all walls stand still (then nothing is stored).
   std::span<const Vec3> velocities() const { return v_; }
   std::span<const Real> volumes() const { return volume_; }
   std::span<const Index> cellStart() const { return cellStart_; }

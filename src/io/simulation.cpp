@@ -26,7 +26,8 @@ std::uint64_t Simulation::totalSteps(const RunLimits& limits) const {
   return mixsph::totalSteps(s);
 }
 
-FrameRecord Simulation::record(std::uint64_t frame, const StageTimes& msPerStep, const std::vector<double>& minAlpha) {
+FrameRecord Simulation::record(std::uint64_t frame, const StageTimes& msPerStep, const std::vector<double>& minAlpha,
+                               double corrected, double clamped) {
   const MixtureDiagnostics d = diagnose(*solver_);
   FrameRecord r;
   r.frame = frame;
@@ -42,6 +43,8 @@ FrameRecord Simulation::record(std::uint64_t frame, const StageTimes& msPerStep,
   for (std::size_t k = 0; k < d.volume.size(); ++k)
     r.volumeRelError.push_back(volume0_[k] > 0 ? (d.volume[k] - volume0_[k]) / volume0_[k] : 0.0);
   r.msPerStep = msPerStep;
+  r.correctedParticles = corrected;
+  r.clampedParticles = clamped;
   return r;
 }
 
@@ -65,7 +68,8 @@ RunResult Simulation::run(const RunLimits& limits, RunOutput* output, ProgressSi
     if (onFrame) onFrame(r);
     ++result.frames;
   };
-  emit(record(0, {}, {}));
+  emit(record(0, {}, {}, 0, 0));
+  double corrected = 0, clamped = 0;
   std::uint64_t frame = 0;
   try {
     for (std::uint64_t s = 0; s < total; ++s) {
@@ -76,12 +80,15 @@ RunResult Simulation::run(const RunLimits& limits, RunOutput* output, ProgressSi
       ++frameSteps;
       const TransportReport& tr = solver_->lastTransport();
       for (Index k = 0; k < K; ++k) minAlpha[k] = std::min(minAlpha[k], double(tr.minPredicted[k]));
+      corrected += tr.correctedParticles;
+      clamped += tr.negativeParticles;
       const bool last = s + 1 == total;
       if ((s + 1) % perFrame == 0 || last) {
         StageTimes mean = frameSum;
         const double inv = 1.0 / double(frameSteps);
         mean.neighbors *= inv; mean.density *= inv; mean.momentum *= inv; mean.transport *= inv; mean.step *= inv;
-        emit(record(++frame, mean, minAlpha));
+        emit(record(++frame, mean, minAlpha, corrected * inv, clamped * inv));
+        corrected = clamped = 0;
         frameSum = {};
         frameSteps = 0;
         std::fill(minAlpha.begin(), minAlpha.end(), std::numeric_limits<double>::max());

@@ -58,7 +58,8 @@ class Simulation {
   schema::Json summary(const RunResult& result) const;
 
  private:
-  FrameRecord record(std::uint64_t frame, const StageTimes& msPerStep, const std::vector<double>& minAlpha);
+  FrameRecord record(std::uint64_t frame, const StageTimes& msPerStep, const std::vector<double>& minAlpha,
+                     double corrected, double clamped);
 
   Scene scene_;
   std::string source_;

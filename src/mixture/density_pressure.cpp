@@ -18,15 +18,14 @@ void computeDensityRatio(const ExecutionPolicy& policy, const CubicSplineKernel&
   });
 }
 
-void computePressure(const ExecutionPolicy& policy, Real kappa, Real V0, std::span<const Real> rhoM,
-                     std::span<Real> rho, std::span<Real> p, std::span<Real> V) {
+void computePressure(const ExecutionPolicy& policy, Real kappa, std::span<const Real> rhoM, std::span<Real> rho,
+                     std::span<Real> p) {
   forEachParticle(policy, Index(rho.size()), [&](Index i) {
     const Real ratio = rho[i];
     const Real r2 = ratio * ratio, r4 = r2 * r2;
     const Real tait = kappa * rhoM[i] * (r4 * r2 * ratio - Real(1));
     p[i] = tait > Real(0) ? tait : Real(0);
     rho[i] = ratio * rhoM[i];
-    V[i] = V0 / ratio;
   });
 }
 

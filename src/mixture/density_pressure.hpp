@@ -18,8 +18,10 @@ void computeDensityRatio(const ExecutionPolicy& policy, const CubicSplineKernel&
                          const NeighborList& neighbors, ConstVec3ArrayView x, std::span<Real> ratio);
 
 // Eq. 12 with exponent 7, clamped at zero: p_i = max(0, kappa rho_m,i (ratio^7 - 1)).
-// `rho` holds the ratio on entry and the density rho_i = ratio rho_m,i on return; V_i = m_i / rho_i.
-void computePressure(const ExecutionPolicy& policy, Real kappa, Real V0, std::span<const Real> rhoM,
-                     std::span<Real> rho, std::span<Real> p, std::span<Real> V);
+// `rho` holds the ratio on entry and the density rho_i = ratio rho_m,i on return. (The
+// particle volume V_i = m_i / rho_i = V0 rho_m,i / rho_i is not stored: the force pass
+// derives it from the two.)
+void computePressure(const ExecutionPolicy& policy, Real kappa, std::span<const Real> rhoM, std::span<Real> rho,
+                     std::span<Real> p);
 
 }  // namespace mixsph

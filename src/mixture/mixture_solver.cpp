@@ -46,10 +46,8 @@ MixtureSolver::MixtureSolver(const SolverParams& params, PhaseTable phases, cons
   fields_.id = store_.add<Index>("id");
   fields_.rho = store_.add<Real>("rho", 1, FieldRole::Scratch);
   fields_.p = store_.add<Real>("p", 1, FieldRole::Scratch);
-  fields_.V = store_.add<Real>("V", 1, FieldRole::Scratch);
   fields_.f = store_.add<Vec3>("f", 1, FieldRole::Scratch);
-  fields_.uNext = store_.add<Vec3>("uNext", 1, FieldRole::Scratch);
-  fields_.drift = store_.add<Vec3>("drift", K, FieldRole::Scratch);
+  fields_.drift = store_.add<Vec3>("drift", K - 1, FieldRole::Scratch);
   fields_.alphaNext = store_.add<Real>("alphaNext", K, FieldRole::Scratch);
 
   const Index n = Index(fluid.x.size());
@@ -116,8 +114,9 @@ void MixtureSolver::sortAndFindNeighbors() {
   removed_ += sort_.removedCount();
   store_.permute(policy_, sort_.order());
   const auto x = std::as_const(store_).get(fields_.x);
-  neighbors_.build(policy_, grid_, kernel_.supportRadius(), x, x, sort_.cellStart(), /*excludeSelf=*/true);
-  walls_->findNeighbors(policy_, grid_, kernel_, x);
+  neighbors_.buildSorted(policy_, grid_, kernel_.supportRadius(), x, sort_.cellStart(), x, sort_.cellStart(),
+                         /*excludeSelf=*/true);
+  walls_->findNeighbors(policy_, grid_, kernel_, x, sort_.cellStart());
 }
 
 void MixtureSolver::computeDensityAndPressure() {
@@ -126,8 +125,8 @@ void MixtureSolver::computeDensityAndPressure() {
   const Real V0 = Real(params_.restVolume());
   computeDensityRatio(policy_, kernel_, V0, neighbors_, x, rho);
   walls_->addDensity(policy_, kernel_, x, rho);
-  computePressure(policy_, Real(params_.resolvedStiffness()), V0, std::as_const(store_).get(fields_.rhoM), rho,
-                  store_.get(fields_.p), store_.get(fields_.V));
+  computePressure(policy_, Real(params_.resolvedStiffness()), std::as_const(store_).get(fields_.rhoM), rho,
+                  store_.get(fields_.p));
 }
 
 void MixtureSolver::computeForces() {
@@ -137,7 +136,7 @@ void MixtureSolver::computeForces() {
   PairForceParams c{Real(params_.viscosity), epsH2, Real(params_.restVolume())};
   const auto f = store_.get(fields_.f);
   computePairForces(policy_, kernel_, c, neighbors_, s.get(fields_.x), s.get(fields_.u), s.get(fields_.rho),
-                    s.get(fields_.p), s.get(fields_.V), s.get(fields_.rhoM), f);
+                    s.get(fields_.p), s.get(fields_.rhoM), f);
   BoundaryModel::ForceInputs in{s.get(fields_.x), s.get(fields_.u),  s.get(fields_.rho),
                                 s.get(fields_.p), s.get(fields_.rhoM), Real(params_.wallViscosity), epsH2,
                                 Vec3(params_.gravity)};
@@ -159,7 +158,8 @@ void MixtureSolver::updateVelocities() {
   in.rho = s.get(fields_.rho);
   in.separation = Real(params_.separation);
   in.threshold = Real(params_.phaseThreshold);
-  const PhaseVelocityOutputs out{store_.get(fields_.uk), store_.get(fields_.uNext), store_.get(fields_.drift)};
+  // The forces have been gathered, so u can take u^{n+1} in place.
+  const PhaseVelocityOutputs out{store_.get(fields_.uk), store_.get(fields_.u), store_.get(fields_.drift)};
   if (params_.model == MixtureModel::Dynamic)
     updatePhaseVelocities(policy_, params_.drag.integration, in, out);
   else
@@ -167,7 +167,6 @@ void MixtureSolver::updateVelocities() {
 }
 
 void MixtureSolver::advect() {
-  store_.swap(fields_.u, fields_.uNext);
   const auto x = store_.get(fields_.x);
   const auto u = std::as_const(store_).get(fields_.u);
   const Real dt = Real(params_.timeStep);

@@ -37,10 +37,8 @@ struct FluidFields {
   // Per step (scratch):
   FieldId<Real> rho;        // density estimate rho_i (Eq. 11)
   FieldId<Real> p;          // pressure (Eq. 12)
-  FieldId<Real> V;          // particle volume m_i / rho_i
   FieldId<Vec3> f;          // (F^p + F^v) / V_i
-  FieldId<Vec3> uNext;      // u^{n+1} before advection
-  FieldId<Vec3> drift;      // alpha_k u_mk, K per particle
+  FieldId<Vec3> drift;      // alpha_k u_mk of phases 0..K-2 (the last is minus their sum)
   FieldId<Real> alphaNext;  // alpha^{n+1}, K per particle
 };
 

@@ -8,8 +8,8 @@ namespace mixsph {
 
 void computePairForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, const PairForceParams& c,
                        const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Vec3> u,
-                       std::span<const Real> rho, std::span<const Real> p, std::span<const Real> V,
-                       std::span<const Real> rhoM, std::span<Vec3> f) {
+                       std::span<const Real> rho, std::span<const Real> p, std::span<const Real> rhoM,
+                       std::span<Vec3> f) {
   const CubicSplineKernel kernel = kernelRef;  // a local copy stays in registers
   const Real twoEta = Real(2) * c.eta;
   forEachParticle(policy, x.size(), [&](Index i) {
@@ -21,15 +21,16 @@ void computePairForces(const ExecutionPolicy& policy, const CubicSplineKernel& k
       const Vec3 x_ij = xi - x[j];
       const Real r2 = squaredNorm(x_ij);
       const Real g = kernel.gradFactor(std::sqrt(r2));  // grad W = x_ij g
-      // Eq. 13: - V_j (p_i + p_j) grad W_ij.
-      const Real sp = -w * g * V[j] * (pi + p[j]);
+      // Eq. 13: - V_j (p_i + p_j) grad W_ij, with V_j = m_j / rho_j, m_j = rho_m,j V0.
+      const Real mj = rhoM[j] * c.V0;
+      const Real sp = -w * g * (mj / rho[j]) * (pi + p[j]);
       fpx[t] += sp * x_ij.x;
       fpy[t] += sp * x_ij.y;
       fpz[t] += sp * x_ij.z;
       // Eq. 14: Pi_ij > 0 for approaching particles, 0 for receding ones; m_j = rho_m,j V0.
       const Real ux = std::min(dot(ui - u[j], x_ij), Real(0));
       const Real Pi = -twoEta / (rhoi + rho[j]) * ux / (r2 + c.epsH2);
-      const Real sv = -w * g * rhoM[j] * c.V0 * Pi;
+      const Real sv = -w * g * mj * Pi;
       fvx[t] += sv * x_ij.x;
       fvy[t] += sv * x_ij.y;
       fvz[t] += sv * x_ij.z;

@@ -61,7 +61,7 @@ void updatePhaseVelocities(const ExecutionPolicy& policy, DragIntegration integr
     }
     const Vec3 u = applyDrag(integration, K, alpha, in.rhoK.data(), kdDt, in.rhoM[i], uk);
     out.u[i] = u;
-    for (Index k = 0; k < K; ++k) out.drift[std::size_t(i) * K + k] = (uk[k] - u) * alpha[k];
+    for (Index k = 0; k + 1 < K; ++k) out.drift[std::size_t(i) * (K - 1) + k] = (uk[k] - u) * alpha[k];
   });
 }
 
@@ -82,7 +82,7 @@ void updateEquilibriumVelocities(const ExecutionPolicy& policy, const PhaseVeloc
     for (Index k = 0; k < K; ++k) {
       const Vec3 u_mk = alpha[k] < in.threshold ? Vec3{} : gMinusA * (in.separation * (in.rhoK[k] - rhoM) / rhoM);
       out.uk[std::size_t(i) * K + k] = u + u_mk;
-      out.drift[std::size_t(i) * K + k] = u_mk * alpha[k];
+      if (k + 1 < K) out.drift[std::size_t(i) * (K - 1) + k] = u_mk * alpha[k];
     }
   });
 }

@@ -21,7 +21,7 @@ struct PhaseVelocityInputs {
   std::span<const Vec3> f;          // (F^p + F^v) / V_i
   std::span<const Vec3> control;    // a^ctrl, K per particle, or empty
   // Equilibrium model only:
-  std::span<const Vec3> u;          // u^n, mixture velocity
+  std::span<const Vec3> u;          // u^n, mixture velocity (may alias PhaseVelocityOutputs::u)
   std::span<const Real> rho;        // rho_i, so that F / m_i = f_i / rho_i
   Real separation = 0;              // C_m
   Real threshold = 0;               // phases below it have no drift
@@ -29,8 +29,9 @@ struct PhaseVelocityInputs {
 
 struct PhaseVelocityOutputs {
   std::span<Vec3> uk;     // u_k: u^n on entry, u^{n+1} on return (K per particle)
-  std::span<Vec3> u;      // u^{n+1}_i = sum_k alpha^n_k u^{n+1}_k
-  std::span<Vec3> drift;  // alpha^n_k u_mk = alpha_k (u^{n+1}_k - u^{n+1}), K per particle
+  std::span<Vec3> u;      // u^{n+1}_i = sum_k alpha^n_k u^{n+1}_k (written over u^n)
+  std::span<Vec3> drift;  // alpha^n_k u_mk = alpha_k (u^{n+1}_k - u^{n+1}) of phases 0..K-2, K-1 per particle
+                          // (sum_k alpha_k u_mk = 0 gives the last)
 };
 
 void updatePhaseVelocities(const ExecutionPolicy& policy, DragIntegration integration, const PhaseVelocityInputs& in,

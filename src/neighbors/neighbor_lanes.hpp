@@ -10,6 +10,7 @@
 // i): the kernels and regularised denominators used here are.
 
 #include <algorithm>
+#include <type_traits>
 
 #include "core/vec3.hpp"
 #include "neighbors/neighbor_list.hpp"
@@ -18,6 +19,8 @@ namespace mixsph {
 
 inline constexpr int kLanes = NeighborList::kPadding;
 
+// body(t, j, w), or body(t, j, w, slot) with slot the neighbour's position in i's list (for
+// per-pair data stored alongside the list; padding lanes get slots past the list's end).
 template <class Body>
 inline void forEachNeighborLane(const NeighborList& list, Index i, Body&& body) {
   const Index begin = list.offsets()[i], n = list.offsets()[i + 1] - begin;
@@ -25,7 +28,12 @@ inline void forEachNeighborLane(const NeighborList& list, Index i, Body&& body) 
   for (Index base = 0; base < n; base += kLanes) {
     const int m = int(std::min<Index>(kLanes, n - base));
     const Index* group = nb + base;
-    for (int t = 0; t < kLanes; ++t) body(t, group[t], t < m ? Real(1) : Real(0));
+    for (int t = 0; t < kLanes; ++t) {
+      if constexpr (std::is_invocable_v<Body&, int, Index, Real, std::size_t>)
+        body(t, group[t], t < m ? Real(1) : Real(0), std::size_t(base) + std::size_t(t));
+      else
+        body(t, group[t], t < m ? Real(1) : Real(0));
+    }
   }
 }
 

@@ -28,6 +28,14 @@ class NeighborList {
              ConstVec3ArrayView targets, std::span<const Index> targetCellStart, bool excludeSelf,
              std::span<const std::uint8_t> cellsNearTargets = {});
 
+  // The same for query points that are themselves sorted by cell (queryCellStart their ranges),
+  // the solver's case, faster: the candidates of a cell's 27-cell neighbourhood are gathered
+  // once into one contiguous buffer and scanned for every query of the cell.
+  void buildSorted(const ExecutionPolicy& policy, const UniformGrid& grid, Real h, ConstVec3ArrayView query,
+                   std::span<const Index> queryCellStart, ConstVec3ArrayView targets,
+                   std::span<const Index> targetCellStart, bool excludeSelf,
+                   std::span<const std::uint8_t> cellsNearTargets = {});
+
   Index size() const { return Index(offsets_.size()) - 1; }
   std::span<const Index> operator[](Index i) const {
     return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
@@ -54,6 +62,22 @@ std::vector<std::uint8_t> targetsNearCells(const UniformGrid& grid, std::span<co
 // (Exposed for the test that checks the vectorised and the portable versions agree.)
 Index appendWithin(ConstVec3ArrayView targets, Index begin, Index end, const Vec3& x, Real h2, Index skip, Index* out);
 Index appendWithinPortable(ConstVec3ArrayView targets, Index begin, Index end, const Vec3& x, Real h2, Index skip,
+                           Index* out);
+
+// A cell neighbourhood's candidates gathered into contiguous columns, with their indices.
+struct CandidateBuffer {
+  static constexpr Index kCapacity = 1024;
+  alignas(64) Real x[kCapacity + 16];
+  alignas(64) Real y[kCapacity + 16];
+  alignas(64) Real z[kCapacity + 16];
+  alignas(64) Index index[kCapacity + 16];
+  Index count = 0;
+};
+// Counts and appends the buffered candidates within h (excluding `skip`); append writes up to
+// 16 entries past the last one kept.
+Index countWithin(const CandidateBuffer& c, const Vec3& x, Real h2, Index skip);
+Index appendWithin(const CandidateBuffer& c, Index begin, Index end, const Vec3& x, Real h2, Index skip, Index* out);
+Index appendWithinPortable(const CandidateBuffer& c, Index begin, Index end, const Vec3& x, Real h2, Index skip,
                            Index* out);
 
 }  // namespace mixsph

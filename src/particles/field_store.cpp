@@ -11,18 +11,25 @@ void FieldStore::resize(Index n) {
 
 void FieldStore::permute(const ExecutionPolicy& policy, std::span<const Index> order) {
   const Index n = Index(order.size());
-  std::size_t largest = 0;
+  std::size_t component = 0;
   for (const auto& f : fields_)
-    if (f->role == FieldRole::State) largest = std::max(largest, f->elementBytes());
-  if (scratch_.size() < largest * n) scratch_.resize(largest * n);
-  for (auto& f : fields_) {
-    if (f->role == FieldRole::State) {
-      f->gatherInto(policy, order, scratch_.data());
-      f->assignFrom(policy, scratch_.data(), n);
-    } else {
-      f->resize(n);
+    if (f->role == FieldRole::State) component = std::max(component, f->componentBytes());
+  // Staging: the largest scratch field (its contents are dead until the next step writes it).
+  std::byte* staging = nullptr;
+  std::size_t best = 0;
+  for (auto& f : fields_)
+    if (f->role == FieldRole::Scratch && f->elementBytes() * size_ >= component * n && f->elementBytes() > best) {
+      best = f->elementBytes();
+      staging = f->storage();
     }
+  if (!staging) {
+    if (scratch_.size() < component * n) scratch_.resize(component * n);
+    staging = scratch_.data();
   }
+  for (auto& f : fields_)
+    if (f->role == FieldRole::State) f->permuteInPlace(policy, order, staging);
+  for (auto& f : fields_)
+    if (f->role == FieldRole::Scratch) f->resize(n);
   size_ = n;
 }
 

@@ -81,7 +81,9 @@ class FieldStore {
 
   // Reorders the state fields so that new particle i is old particle order[i], keeping the
   // first order.size() particles (a shorter order removes particles). Scratch fields are
-  // resized and left unspecified.
+  // resized and left unspecified. Fields are reordered one component at a time through a
+  // staging buffer of one component per particle, which is the storage of the largest
+  // scratch field when that is big enough: the reorder itself needs no memory of its own.
   void permute(const ExecutionPolicy& policy, std::span<const Index> order);
 
   // Bytes held per particle, all fields together, and in total (capacity, not size).
@@ -95,8 +97,9 @@ class FieldStore {
     virtual void resize(Index n) = 0;
     virtual std::size_t elementBytes() const = 0;
     virtual std::size_t capacityBytes() const = 0;
-    virtual void gatherInto(const ExecutionPolicy&, std::span<const Index> order, std::byte* out) const = 0;
-    virtual void assignFrom(const ExecutionPolicy&, const std::byte* in, Index n) = 0;
+    virtual std::size_t componentBytes() const = 0;
+    virtual std::byte* storage() = 0;
+    virtual void permuteInPlace(const ExecutionPolicy&, std::span<const Index> order, std::byte* staging) = 0;
     const std::string& name() const { return name_; }
     std::string name_;
     Index components;
@@ -112,24 +115,19 @@ class FieldStore {
     void resize(Index n) override { data.resize(std::size_t(n) * components); }
     std::size_t elementBytes() const override { return sizeof(T) * components; }
     std::size_t capacityBytes() const override { return data.capacity() * sizeof(T); }
-    void gatherInto(const ExecutionPolicy& policy, std::span<const Index> order, std::byte* out) const override {
-      T* dst = reinterpret_cast<T*>(out);
-      const T* src = data.data();
-      const Index c = components;
-      forEachParticle(policy, Index(order.size()), [&](Index i) {
-        const T* s = src + std::size_t(order[i]) * c;
-        T* d = dst + std::size_t(i) * c;
-        for (Index k = 0; k < c; ++k) d[k] = s[k];
-      });
-    }
-    void assignFrom(const ExecutionPolicy& policy, const std::byte* in, Index n) override {
-      data.resize(std::size_t(n) * components);
-      const T* src = reinterpret_cast<const T*>(in);
-      T* dst = data.data();
-      const Index c = components;
-      forEachParticle(policy, n, [&](Index i) {
-        for (Index k = 0; k < c; ++k) dst[std::size_t(i) * c + k] = src[std::size_t(i) * c + k];
-      });
+    std::size_t componentBytes() const override { return sizeof(T); }
+    std::byte* storage() override { return reinterpret_cast<std::byte*>(data.data()); }
+    void permuteInPlace(const ExecutionPolicy& policy, std::span<const Index> order, std::byte* staging) override {
+      // Component k of every particle is gathered, then written back; the other components
+      // are untouched meanwhile, so each gather still reads the old arrangement.
+      T* st = reinterpret_cast<T*>(staging);
+      T* d = data.data();
+      const Index c = components, n = Index(order.size());
+      for (Index k = 0; k < c; ++k) {
+        forEachParticle(policy, n, [&](Index i) { st[i] = d[std::size_t(order[i]) * c + k]; });
+        forEachParticle(policy, n, [&](Index i) { d[std::size_t(i) * c + k] = st[i]; });
+      }
+      data.resize(std::size_t(n) * c);
     }
   };
 

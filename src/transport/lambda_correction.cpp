@@ -1,23 +1,66 @@
 #include "transport/lambda_correction.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace mixsph {
 
+namespace {
+
+// min(a, b) without a branch, symmetric in a and b to the last bit (lambda_ij = lambda_ji).
+inline Real pairMin(Real a, Real b) { return Real(0.5) * (a + b - std::abs(a - b)); }
+
+// Adds dt sum_j (lambda_ij - lambda_ij of the previous round) T_ij to particle i's prediction;
+// returns whether a fraction is negative.
+template <Index KC>
+bool correctPrediction(const NeighborList& neighbors, Index i, Index phases, Real dt, const Real* lambda,
+                       const Real* before, const LambdaCorrection::KeptFlux* fluxes, Real* pred) {
+  constexpr Index kDC = KC ? KC - 1 : kMaxPhases;
+  const Index D = phaseCount<KC>(phases) - 1;
+  const LambdaCorrection::KeptFlux* kept = fluxes + pairFluxSlot(neighbors, i) * D;
+  const Real li = lambda[i], bi = before[i];
+  Real acc[kDC][kLanes] = {};
+  forEachNeighborLane(neighbors, i, [&](int lane, Index j, Real w, std::size_t slot) {
+    const Real change = w * (pairMin(li, lambda[j]) - pairMin(bi, before[j]));
+    for (Index k = 0; k < D; ++k) acc[k][lane] += change * Real(kept[slot * D + k]);
+  });
+  Real rest = 0;
+  bool negative = false;
+  for (Index k = 0; k < D; ++k) {
+    const Real sum = laneSum(acc[k]);
+    rest -= sum;
+    pred[k] += dt * sum;
+    negative |= pred[k] < Real(0);
+  }
+  pred[D] += dt * rest;
+  return negative || pred[D] < Real(0);
+}
+
+}  // namespace
+
+std::size_t LambdaCorrection::allocatedBytes() const {
+  return (lambda_.capacity() + lambdaBefore_.capacity()) * sizeof(Real) + fluxes_.capacity() * sizeof(KeptFlux) +
+         negative_.capacity() + marked_.capacity() + (negativeList_.capacity() + dirtyList_.capacity()) * sizeof(Index);
+}
+
 void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
                                TransportReport& report) {
-  const Index K = in.phases;
+  const Index K = in.phases, D = K - 1;
   const Index n = in.x.size();
   const CubicSplineKernel kernel = *in.kernel;
+  const NeighborList& neighbors = *in.neighbors;
   lambda_.assign(n, Real(1));
+  lambdaBefore_.assign(n, Real(1));
   negative_.resize(n);
   marked_.assign(n, 0);
+  const std::size_t slots = pairFluxSlots(neighbors) * D;
+  if (fluxes_.size() < slots) fluxes_.resize(slots + slots / 32);
 
-  // First prediction, lambda = 1 everywhere.
+  // First prediction, lambda = 1 everywhere; every pair's fluxes are kept.
   dispatchPhaseCount(K, [&](auto KC) {
     forEachParticle(policy, n, [&](Index i) {
-      negative_[i] = predictParticle<KC>(in, kernel, i, [](Index) { return Real(1); },
-                                         &alphaNext[std::size_t(i) * K]);
+      negative_[i] = predictParticle<KC>(
+          in, kernel, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K], fluxes_.data());
     });
   });
   negativeList_.clear();
@@ -26,9 +69,11 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
   report.correctedParticles = Index(negativeList_.size());
 
   const Real* lambda = lambda_.data();
+  const Real* before = lambdaBefore_.data();
+  const Real dt = in.dt;
   for (report.iterations = 0; int(report.iterations) < maxIterations_ && !negativeList_.empty();
        ++report.iterations) {
-    // Eq. 21 on the particles that went negative.
+    // Eq. 21 on the particles that went negative; Delta alpha = alpha~ - alpha^n.
     forEachParticle(policy, Index(negativeList_.size()), [&](Index t) {
       const Index i = negativeList_[t];
       const Real* a = &in.alpha[std::size_t(i) * K];
@@ -38,8 +83,9 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
         if (pred[k] < Real(0)) factor = std::min(factor, a[k] / (a[k] - pred[k]));
       lambda_[i] *= factor;
     });
-    // Their predictions and their neighbours' depend on the changed lambdas. Marking is serial
-    // (a scatter), in increasing particle order, so the list is the same for any thread count.
+    // The particles whose predictions change: the updated ones and their neighbours. Marking
+    // is serial (a scatter), in increasing particle order, so the list is the same for any
+    // thread count.
     dirtyList_.clear();
     auto mark = [&](Index j) {
       if (!marked_[j]) {
@@ -49,17 +95,19 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
     };
     for (Index i : negativeList_) {
       mark(i);
-      for (Index j : (*in.neighbors)[i]) mark(j);
+      for (Index j : neighbors[i]) mark(j);
     }
+    // alpha~_i += dt sum_j (lambda_ij' - lambda_ij) T_ij over the kept fluxes.
     dispatchPhaseCount(K, [&](auto KC) {
       forEachParticle(policy, Index(dirtyList_.size()), [&](Index t) {
         const Index i = dirtyList_[t];
-        const Real li = lambda[i];
-        negative_[i] = predictParticle<KC>(
-            in, kernel, i, [&](Index j) { return std::min(li, lambda[j]); }, &alphaNext[std::size_t(i) * K]);
+        negative_[i] = correctPrediction<KC>(neighbors, i, K, dt, lambda, before, fluxes_.data(),
+                                             &alphaNext[std::size_t(i) * K]);
       });
     });
-    // Only re-predicted particles can have changed sign.
+    // The lambdas of this round become the reference of the next; only re-predicted particles
+    // can have changed sign.
+    for (Index i : negativeList_) lambdaBefore_[i] = lambda_[i];
     negativeList_.clear();
     for (Index i : dirtyList_) {
       marked_[i] = 0;

@@ -7,28 +7,39 @@
 //       lambda_i *= min_{k: alpha~_k,i < 0} alpha^n_k,i / (alpha^n_k,i - alpha~_k,i)   (Eq. 21)
 //       predict again with the new lambdas
 //
-// so the final prediction is made with the last lambdas. Only particles whose lambda, or a
-// neighbour's, changed can change their prediction; only those are predicted again.
+// so the final prediction is made with the last lambdas.
+//
+// The first prediction keeps every pair's fluxes (K-1 per pair, in 16 bits), so that a new
+// prediction is a sum over the pairs whose lambda_ij changed, of the change in lambda_ij times
+// the kept flux, with no kernel evaluated again: alpha~_i += dt sum_j (lambda_ij' - lambda_ij) T_ij.
+// Both particles of a pair use the same kept value, so the correction conserves every phase
+// exactly; the rounding of the kept fluxes (2^-9 relative) touches only the corrections.
 
 #include <cstdint>
 #include <vector>
 
+#include "core/bfloat16.hpp"
 #include "transport/phase_transport.hpp"
 
 namespace mixsph {
 
 class LambdaCorrection final : public TransportScheme {
  public:
+  // 2 bytes a flux instead of 4 (the correction's largest buffer), with float's range.
+  using KeptFlux = BFloat16;
+
   explicit LambdaCorrection(int maxIterations) : maxIterations_(maxIterations) {}
   void predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
                TransportReport& report) override;
 
   // The factors of the last call (1 where no correction was needed).
   std::span<const Real> lambda() const { return lambda_; }
+  std::size_t allocatedBytes() const;
 
  private:
   int maxIterations_;
-  std::vector<Real> lambda_;
+  std::vector<Real> lambda_, lambdaBefore_;
+  std::vector<KeptFlux> fluxes_;
   std::vector<std::uint8_t> negative_, marked_;
   std::vector<Index> negativeList_, dirtyList_;
 };

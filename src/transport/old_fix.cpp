@@ -11,7 +11,7 @@ void OldFixCorrection::predict(const ExecutionPolicy& policy, const TransportInp
   const Real* alpha = in.alpha.data();
   const Vec3* q = in.drift.data();
   dispatchPhaseCount(in.phases, [&](auto KC) {
-    const Index K = phaseCount<KC>(in.phases);
+    const Index K = phaseCount<KC>(in.phases), D = K - 1;
     forEachParticle(policy, in.x.size(), [&](Index i) {
       const Vec3 xi = in.x[i];
       Real acc[KC ? KC : kMaxPhases][kLanes] = {};
@@ -20,8 +20,10 @@ void OldFixCorrection::predict(const ExecutionPolicy& policy, const TransportInp
         Real Tm[KC ? KC : kMaxPhases];
         // The same test from both sides of the pair (T_m,ji = -T_m,ij), so fluxes stay antisymmetric.
         Real drop = 0;  // 1 if some phase fails the test
+        Real last = 0;  // the last phase's drift flux: minus the others'
         for (Index k = 0; k < K; ++k) {
-          Tm[k] = -V0 * dot(q[std::size_t(i) * K + k] + q[j * K + k], geo.gradW);
+          Tm[k] = k < D ? -V0 * dot(q[std::size_t(i) * D + k] + q[j * D + k], geo.gradW) : last;
+          last -= Tm[k];
           const Real ai = alpha[std::size_t(i) * K + k], aj = alpha[j * K + k];
           drop = std::max(drop, Real((ai + dt * Tm[k] < Real(0)) | (aj - dt * Tm[k] < Real(0))));
         }

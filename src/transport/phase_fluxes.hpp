@@ -9,6 +9,7 @@
 // (diffusion smooths); a drift pointing from i to j moves phase k from i to j.
 
 #include <span>
+#include <type_traits>
 
 #include "core/parallel.hpp"
 #include "core/vec3_array.hpp"
@@ -28,7 +29,7 @@ struct TransportInputs {
   const NeighborList* neighbors = nullptr;
   ConstVec3ArrayView x;                // positions the fluxes are evaluated at
   std::span<const Real> alpha;         // alpha^n, K per particle
-  std::span<const Vec3> drift;         // alpha_k u_mk, K per particle
+  std::span<const Vec3> drift;         // alpha_k u_mk of phases 0..K-2, K-1 per particle
 };
 
 // What a pair's fluxes share across phases: grad W_ij and the diffusion factor
@@ -44,35 +45,53 @@ inline FluxGeometry fluxGeometry(const CubicSplineKernel& kernel, Real twoCdV0, 
   return {x_ij * g, twoCdV0 * (r2 * g) / (r2 + epsH2)};  // x_ij . grad W = r^2 g
 }
 
+// The fluxes of the last phase are minus the sum of the others' (sum_k alpha_k u_mk = 0 and
+// sum_k alpha_k = 1 make them so), which keeps sum_k alpha~_k = sum_k alpha_k to round-off.
+
 // Eq. 20 for one particle: alpha~_k,i = alpha^n_k,i + dt sum_j w_ij (T_m,ij + T_d,ij), with the
 // pair weight w_ij = weight(j) (lambda_ij; 1 without correction). Writes the K predictions to
 // `out` and returns whether any is negative. KC is the phase count if known at compile time,
-// else 0 (dispatchPhaseCount).
-template <Index KC, class Weight>
+// else 0 (dispatchPhaseCount). If `pairFluxes` is given, the K-1 fluxes T_ij of every pair are
+// stored there (for the lambda correction), particle i's at pairFluxSlot(i) on: its list
+// position plus kLanes - 1 slots per earlier particle, so that the padding lanes of the last
+// group write into room of i's own and the loop needs no branch.
+inline std::size_t pairFluxSlot(const NeighborList& list, Index i) {
+  return std::size_t(list.offsets()[i]) + std::size_t(kLanes - 1) * i;
+}
+inline std::size_t pairFluxSlots(const NeighborList& list) { return pairFluxSlot(list, list.size()); }
+
+template <Index KC, class Weight, class Flux = Real>
 inline bool predictParticle(const TransportInputs& in, const CubicSplineKernel& kernel, Index i, Weight&& weight,
-                            Real* out) {
-  const Index K = phaseCount<KC>(in.phases);
+                            Real* out, Flux* pairFluxes = nullptr) {
+  const Index K = phaseCount<KC>(in.phases), D = K - 1;
   const Real twoCdV0 = Real(2) * in.diffusion * in.V0, V0 = in.V0, epsH2 = in.epsH2;
   const Vec3 xi = in.x[i];
   const Real* alpha = in.alpha.data();
   const Vec3* q = in.drift.data();
+  Flux* kept = pairFluxes ? pairFluxes + pairFluxSlot(*in.neighbors, i) * D : nullptr;
   Real acc[KC ? KC : kMaxPhases][kLanes] = {};
   // Neighbour offsets in 32-bit arithmetic (j K < 2^32 for any scene that fits in memory):
   // vector gathers take 32-bit indices.
-  forEachNeighborLane(*in.neighbors, i, [&](int t, Index j, Real w) {
+  forEachNeighborLane(*in.neighbors, i, [&](int t, Index j, Real w, std::size_t slot) {
     const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
     const Real wij = w * weight(j);
-    for (Index k = 0; k < K; ++k) {
-      const Real Tm = -V0 * dot(q[std::size_t(i) * K + k] + q[j * K + k], geo.gradW);
+    for (Index k = 0; k < D; ++k) {
+      const Real Tm = -V0 * dot(q[std::size_t(i) * D + k] + q[j * D + k], geo.gradW);
       const Real Td = geo.diffusion * (alpha[std::size_t(i) * K + k] - alpha[j * K + k]);
       acc[k][t] += wij * (Tm + Td);
+      if constexpr (!std::is_same_v<Flux, Real>) kept[slot * D + k] = Flux(Tm + Td);
     }
   });
   bool negative = false;
-  for (Index k = 0; k < K; ++k) {
-    out[k] = alpha[std::size_t(i) * K + k] + in.dt * laneSum(acc[k]);
+  Real rest = 0;
+  for (Index k = 0; k < D; ++k) {
+    const Real sum = laneSum(acc[k]);
+    rest -= sum;
+    out[k] = alpha[std::size_t(i) * K + k] + in.dt * sum;
     negative |= out[k] < Real(0);
   }
+  out[D] = alpha[std::size_t(i) * K + D] + in.dt * rest;
+  negative |= out[D] < Real(0);
   return negative;
 }
 
