@@ -13,8 +13,8 @@
 int main(int argc, char** argv) {
   using namespace mixsph;
   CLI::App app{"mixsph: multiphase fluids with the dynamic non-equilibrium mixture model (Jiang & Lan 2021)"};
-  app.set_version_flag("--version", std::string(build::version()) + " (" + build::commit() + ", " +
-                                        build::precision() + ")");
+  app.set_version_flag("--version",
+                       std::string(build::version()) + " (" + build::commit() + ", " + build::precision() + ")");
   app.require_subcommand(1);
 
   RunArgs run;

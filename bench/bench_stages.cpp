@@ -49,7 +49,8 @@ std::unique_ptr<MixtureSolver> makeBlock(Index n, TransportCorrection correction
         fluid.alpha.push_back(Real(1 - a));
       }
   PhaseTable phases({Phase{"light", 500, {}}, Phase{"heavy", 1000, {}}});
-  auto solver = std::make_unique<MixtureSolver>(p, phases, fluid, std::make_unique<AkinciBoundary>(BoundaryParticles()));
+  auto solver =
+      std::make_unique<MixtureSolver>(p, phases, fluid, std::make_unique<AkinciBoundary>(BoundaryParticles()));
   for (int i = 0; i < 3; ++i) solver->step();
   return solver;
 }
@@ -115,8 +116,8 @@ void BM_PairForces(benchmark::State& state) {
   const Real h = s.kernel().supportRadius();
   const PairForceParams c{Real(0.02), Real(0.01) * h * h, Real(s.params().restVolume())};
   for (auto _ : state)
-    computePairForces(s.policy(), s.kernel(), c, s.neighbors(), st.get(f.x), st.get(f.u), st.get(f.rho),
-                      st.get(f.p), st.get(f.rhoM), force);
+    computePairForces(s.policy(), s.kernel(), c, s.neighbors(), st.get(f.x), st.get(f.u), st.get(f.rho), st.get(f.p),
+                      st.get(f.rhoM), force);
   report(state, s.particleCount());
 }
 
@@ -166,6 +167,5 @@ BENCHMARK(BM_Density)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRe
 BENCHMARK(BM_PairForces)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TransportNone)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TransportLambda)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
-
 
 BENCHMARK_MAIN();

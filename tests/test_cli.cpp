@@ -90,7 +90,8 @@ TEST(Cli, RunWritesStatisticsFramesAndSummary) {
 
 TEST(Cli, OverridesAndStepLimitsApply) {
   const std::string scene = writeScene("tiny.json", kTiny), out = freshDir("tiny-set");
-  const Outcome r = runProgram("run " + scene + " --out " + out + " --quiet --steps 3 --threads 1 --set model.drag.integration=implicit");
+  const Outcome r = runProgram("run " + scene + " --out " + out +
+                               " --quiet --steps 3 --threads 1 --set model.drag.integration=implicit");
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream summaryFile(out + "/summary.json");
   const Json summary = Json::parse(summaryFile);
@@ -113,7 +114,8 @@ TEST(Cli, BadInputExitsWithStatusTwoAndWritesNothing) {
   EXPECT_NE(missing.output.find("/nonexistent.json: cannot open the scene file"), std::string::npos);
   EXPECT_FALSE(fs::exists(out));
 
-  const Outcome badSet = runProgram("run " + writeScene("tiny.json", kTiny) + " --out " + out + " --set model.drag.integration=fast");
+  const Outcome badSet =
+      runProgram("run " + writeScene("tiny.json", kTiny) + " --out " + out + " --set model.drag.integration=fast");
   EXPECT_EQ(badSet.status, 2);
   EXPECT_NE(badSet.output.find("model.drag.integration: unknown value \"fast\""), std::string::npos);
   EXPECT_FALSE(fs::exists(out));

@@ -31,7 +31,9 @@ std::unique_ptr<MixtureSolver> slippingParticle(DragIntegration integration, dou
   return s;
 }
 
-Vec3 phaseVelocity(const MixtureSolver& s, Index k) { return s.store().get(s.fields().uk)[k]; }
+Vec3 phaseVelocity(const MixtureSolver& s, Index k) {
+  return s.store().get(s.fields().uk)[k];
+}
 
 }  // namespace
 

@@ -53,7 +53,7 @@ std::set<std::pair<Index, Index>> fromList(const NeighborList& list, const std::
 TEST(CellSort, OrdersByCellStablyAndRemovesParticlesOutsideTheDomain) {
   const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(1, 1, 1), 0.25);
   const Box domain{{0, 0, 0}, {1, 1, 1}};
-  const std::vector<Vec3> x{{0.9f, 0.1f, 0.1f}, {0.1f, 0.1f, 0.1f}, {2.f, 0.f, 0.f},
+  const std::vector<Vec3> x{{0.9f, 0.1f, 0.1f},   {0.1f, 0.1f, 0.1f}, {2.f, 0.f, 0.f},
                             {0.15f, 0.12f, 0.1f}, {0.5f, 0.5f, 0.5f}, {-0.1f, 0.5f, 0.5f}};
   CellSort sort;
   sort.sort({}, grid, domain, Vec3Columns(x).view());

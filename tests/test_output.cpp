@@ -76,10 +76,9 @@ TEST(Ply, HasTheDocumentedPropertiesAndTheSolverValuesInIdOrder) {
   for (int n = 0; n < 20; ++n) sim.solver().step();
   const MixtureSolver& s = sim.solver();
   const Ply ply = decode(encodePly(s));
-  const std::vector<std::string> expected{"x",       "y",       "z",       "vx",      "vy",      "vz",
-                                          "density", "pressure", "alpha_0", "u_0_x",   "u_0_y",   "u_0_z",
-                                          "alpha_1", "u_1_x",   "u_1_y",   "u_1_z",   "alpha_2", "u_2_x",
-                                          "u_2_y",   "u_2_z",   "id"};
+  const std::vector<std::string> expected{"x",        "y",       "z",       "vx",    "vy",    "vz",      "density",
+                                          "pressure", "alpha_0", "u_0_x",   "u_0_y", "u_0_z", "alpha_1", "u_1_x",
+                                          "u_1_y",    "u_1_z",   "alpha_2", "u_2_x", "u_2_y", "u_2_z",   "id"};
   EXPECT_EQ(ply.properties, expected);
   ASSERT_EQ(ply.count, s.particleCount());
   const FieldStore& st = s.store();

@@ -127,8 +127,8 @@ TEST(Unmixing, TheSmallSceneSeparatesLightAboveHeavy) {
 
 TEST(DamBreak, LambdaCorrectionKeepsVolumeWhereNoCorrectionLosesIt) {
   auto run = [](const std::string& mode) {
-    Scene scene = test::sceneFile("scenes/transport_small.json",
-                                  {"time.end=0.5", "model.transport.correction=" + mode});
+    Scene scene =
+        test::sceneFile("scenes/transport_small.json", {"time.end=0.5", "model.transport.correction=" + mode});
     Simulation sim(scene, "transport_small");
     double minPredicted = 1;
     const RunResult r = sim.run({}, nullptr, nullptr, [&](const FrameRecord& f) {

@@ -70,8 +70,7 @@ TEST(Scene, ErrorsNameTheJsonPath) {
             "viscosity, wall_viscosity, gravity, drag, diffusion, transport, separation, phase_threshold, epsilon");
   EXPECT_EQ(errorWith("model.drag.integration=\"fast\""),
             "s.json: model.drag.integration: unknown value \"fast\"; valid: `explicit` | `implicit`");
-  EXPECT_EQ(errorWith("model.transport.correction=3"),
-            "s.json: model.transport.correction: must be a string, got 3");
+  EXPECT_EQ(errorWith("model.transport.correction=3"), "s.json: model.transport.correction: must be a string, got 3");
   EXPECT_EQ(errorWith("fluid[0].fractions=[0.5,0.6]"), "s.json: fluid[0].fractions: must sum to 1, got 1.1");
   EXPECT_EQ(errorWith("fluid[0].fractions=[1]"),
             "s.json: fluid[0].fractions: must have one value per phase (2), got 1");
@@ -152,5 +151,6 @@ TEST(Scene, TheReferencePageIsUpToDate) {
   std::ifstream in(test::sourceDir() + "/docs/scene-reference.md");
   std::stringstream page;
   page << in.rdbuf();
-  EXPECT_EQ(page.str(), sceneReferenceMarkdown()) << "regenerate with: build/mixsph scene-reference > docs/scene-reference.md";
+  EXPECT_EQ(page.str(), sceneReferenceMarkdown())
+      << "regenerate with: build/mixsph scene-reference > docs/scene-reference.md";
 }

@@ -14,10 +14,16 @@
 
 namespace mixsph::test {
 
-inline std::string sourceDir() { return MIXSPH_SOURCE_DIR; }
-inline std::string binary() { return MIXSPH_BINARY; }
+inline std::string sourceDir() {
+  return MIXSPH_SOURCE_DIR;
+}
+inline std::string binary() {
+  return MIXSPH_BINARY;
+}
 
-inline Scene sceneFromJson(const std::string& text) { return readScene(schema::Json::parse(text), "test scene"); }
+inline Scene sceneFromJson(const std::string& text) {
+  return readScene(schema::Json::parse(text), "test scene");
+}
 
 inline Scene sceneFile(const std::string& relative, const std::vector<std::string>& overrides = {}) {
   return loadScene(sourceDir() + "/" + relative, overrides);
@@ -37,6 +43,8 @@ inline std::unique_ptr<MixtureSolver> freeParticles(SolverParams p, const std::v
 }
 
 // sum_k alpha_k rho_k u_k over all particles, per unit rest volume.
-inline Vec3d phaseMomentum(const MixtureSolver& s) { return diagnose(s).momentum; }
+inline Vec3d phaseMomentum(const MixtureSolver& s) {
+  return diagnose(s).momentum;
+}
 
 }  // namespace mixsph::test

@@ -7,33 +7,25 @@
 
 namespace mixsph {
 
-void AkinciBoundary::prepare(const ExecutionPolicy &policy,
-                             const UniformGrid &grid,
-                             const CubicSplineKernel &kernel, Real spacing) {
+void AkinciBoundary::prepare(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
+                             Real spacing) {
   particles_.prepare(policy, grid, kernel, spacing);
 }
 
-void AkinciBoundary::findNeighbors(const ExecutionPolicy &policy,
-                                   const UniformGrid &grid,
-                                   const CubicSplineKernel &kernel,
-                                   ConstVec3ArrayView x,
+void AkinciBoundary::findNeighbors(const ExecutionPolicy& policy, const UniformGrid& grid,
+                                   const CubicSplineKernel& kernel, ConstVec3ArrayView x,
                                    std::span<const Index> fluidCellStart) {
-  neighbors_.buildSorted(policy, grid, kernel.supportRadius(), x,
-                         fluidCellStart, particles_.positions(),
-                         particles_.cellStart(), /*excludeSelf=*/false,
-                         particles_.cellsNearWalls());
+  neighbors_.buildSorted(policy, grid, kernel.supportRadius(), x, fluidCellStart, particles_.positions(),
+                         particles_.cellStart(), /*excludeSelf=*/false, particles_.cellsNearWalls());
 }
 
-void AkinciBoundary::addDensity(const ExecutionPolicy &policy,
-                                const CubicSplineKernel &kernelRef,
-                                ConstVec3ArrayView x,
+void AkinciBoundary::addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, ConstVec3ArrayView x,
                                 std::span<Real> ratio) const {
-  const CubicSplineKernel kernel = kernelRef; // a local copy stays in registers
+  const CubicSplineKernel kernel = kernelRef;  // a local copy stays in registers
   const ConstVec3ArrayView xb = particles_.positions();
   const auto Vb = particles_.volumes();
   forEachParticle(policy, x.size(), [&](Index i) {
-    if (neighbors_[i].empty())
-      return;
+    if (neighbors_[i].empty()) return;
     const Vec3 xi = x[i];
     Real sum[kLanes] = {};
     forEachNeighborLane(neighbors_, i, [&](int t, Index b, Real w) {
@@ -44,9 +36,8 @@ void AkinciBoundary::addDensity(const ExecutionPolicy &policy,
   });
 }
 
-void AkinciBoundary::addForces(const ExecutionPolicy &policy,
-                               const CubicSplineKernel &kernelRef,
-                               const ForceInputs &in, std::span<Vec3> f) const {
+void AkinciBoundary::addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, const ForceInputs& in,
+                               std::span<Vec3> f) const {
   const CubicSplineKernel kernel = kernelRef;
   const ConstVec3ArrayView xb = particles_.positions();
   const auto vb = particles_.velocities();
@@ -54,8 +45,7 @@ void AkinciBoundary::addForces(const ExecutionPolicy &policy,
   const Real etaW = in.wallViscosity;
   auto forces = [&](auto moving) {
     forEachParticle(policy, in.x.size(), [&](Index i) {
-      if (neighbors_[i].empty())
-        return;
+      if (neighbors_[i].empty()) return;
       const Vec3 xi = in.x[i], ui = in.u[i];
       const Real pi = in.p[i], rhoi = in.rho[i], rhoMi = in.rhoM[i];
       Real fx[kLanes] = {}, fy[kLanes] = {}, fz[kLanes] = {};
@@ -74,8 +64,7 @@ void AkinciBoundary::addForces(const ExecutionPolicy &policy,
         // and m_j = rho_m,i V_b, times rho_i for "per unit volume" (0 when
         // wall_viscosity is 0).
         Vec3 ub = ui;
-        if constexpr (moving)
-          ub -= vb[b];
+        if constexpr (moving) ub -= vb[b];
         const Real ux = std::min(dot(ub, x_ib), Real(0));
         s -= rhoi * rhoMi * Vb[b] * (-etaW / rhoi * ux / (r2 + in.epsH2));
         s *= w * g;
@@ -94,9 +83,8 @@ void AkinciBoundary::addForces(const ExecutionPolicy &policy,
 
 std::size_t AkinciBoundary::allocatedBytes() const {
   return neighbors_.allocatedBytes() + particles_.size() * 4 * sizeof(Real) +
-         particles_.velocities().size() * sizeof(Vec3) +
-         particles_.cellsNearWalls().size() +
+         particles_.velocities().size() * sizeof(Vec3) + particles_.cellsNearWalls().size() +
          particles_.cellStart().size() * sizeof(Index);
 }
 
-} // namespace mixsph
+}  // namespace mixsph

@@ -16,7 +16,7 @@ class AkinciBoundary final : public BoundaryModel {
   explicit AkinciBoundary(BoundaryParticles particles) : particles_(std::move(particles)) {}
 
   void prepare(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
-                       Real spacing) override;
+               Real spacing) override;
   void findNeighbors(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
                      ConstVec3ArrayView x, std::span<const Index> fluidCellStart) override;
   void addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, ConstVec3ArrayView x,

@@ -15,8 +15,8 @@ Real BoundaryParticles::flatWallGamma(const CubicSplineKernel& kernel, Real spac
   return Real(sum * double(spacing) * spacing * spacing);
 }
 
-void BoundaryParticles::prepare(const ExecutionPolicy& policy, const UniformGrid& grid,
-                                const CubicSplineKernel& kernel, Real spacing) {
+void BoundaryParticles::prepare(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
+                                Real spacing) {
   CellSort sort;
   const Box everywhere{Vec3d(-1e300, -1e300, -1e300), Vec3d(1e300, 1e300, 1e300)};
   sort.sort(policy, grid, everywhere, x_.view());

@@ -22,7 +22,7 @@ bool isOpen(const std::vector<BoxFace>& open, BoxFace f) {
 }  // namespace
 
 WallSamples sampleContainer(const Vec3d& lo, const Vec3d& hi, double spacing, int layers,
-                                  const std::vector<BoxFace>& open) {
+                            const std::vector<BoxFace>& open) {
   std::array<int, 3> n;
   Vec3d step;
   lattice(lo, hi, spacing, n, step);

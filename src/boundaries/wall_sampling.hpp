@@ -17,7 +17,7 @@ enum class BoxFace { MinusX, PlusX, MinusY, PlusY, MinusZ, PlusZ };
 // A hollow box whose inside [lo, hi] holds the fluid; the faces in `open` are left out.
 // Lattice samples: each carries the volume of its lattice cell.
 WallSamples sampleContainer(const Vec3d& lo, const Vec3d& hi, double spacing, int layers,
-                                  const std::vector<BoxFace>& open);
+                            const std::vector<BoxFace>& open);
 
 // A solid box [lo, hi] that fluid flows around: the outer `layers` layers of its inside.
 WallSamples sampleSolidBox(const Vec3d& lo, const Vec3d& hi, double spacing, int layers);

@@ -33,7 +33,9 @@ void forEachParticle(const ExecutionPolicy& policy, Index n, Fn&& fn) {
 // Fixed block size for reductions; part of the contract that makes them reproducible.
 inline constexpr Index kReductionBlock = 4096;
 
-inline Index blockCount(Index n, Index block = kReductionBlock) { return (n + block - 1) / block; }
+inline Index blockCount(Index n, Index block = kReductionBlock) {
+  return (n + block - 1) / block;
+}
 
 // fn(begin, end, b) for the blocks b = [b*block, min(n, (b+1)*block)), dynamic schedule
 // (blocks may differ in cost), each block run by one thread.

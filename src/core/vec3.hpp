@@ -30,33 +30,82 @@ struct Vec3T {
   constexpr T& operator[](int d) { return d == 0 ? x : (d == 1 ? y : z); }
   constexpr T operator[](int d) const { return d == 0 ? x : (d == 1 ? y : z); }
 
-  constexpr Vec3T& operator+=(const Vec3T& o) { x += o.x; y += o.y; z += o.z; return *this; }
-  constexpr Vec3T& operator-=(const Vec3T& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
-  constexpr Vec3T& operator*=(T s) { x *= s; y *= s; z *= s; return *this; }
-  constexpr Vec3T& operator/=(T s) { x /= s; y /= s; z /= s; return *this; }
+  constexpr Vec3T& operator+=(const Vec3T& o) {
+    x += o.x;
+    y += o.y;
+    z += o.z;
+    return *this;
+  }
+  constexpr Vec3T& operator-=(const Vec3T& o) {
+    x -= o.x;
+    y -= o.y;
+    z -= o.z;
+    return *this;
+  }
+  constexpr Vec3T& operator*=(T s) {
+    x *= s;
+    y *= s;
+    z *= s;
+    return *this;
+  }
+  constexpr Vec3T& operator/=(T s) {
+    x /= s;
+    y /= s;
+    z /= s;
+    return *this;
+  }
 };
 
-template <class T> constexpr Vec3T<T> operator+(Vec3T<T> a, const Vec3T<T>& b) { return a += b; }
-template <class T> constexpr Vec3T<T> operator-(Vec3T<T> a, const Vec3T<T>& b) { return a -= b; }
-template <class T> constexpr Vec3T<T> operator-(const Vec3T<T>& a) { return {-a.x, -a.y, -a.z}; }
-template <class T> constexpr Vec3T<T> operator*(Vec3T<T> a, T s) { return a *= s; }
-template <class T> constexpr Vec3T<T> operator*(T s, Vec3T<T> a) { return a *= s; }
-template <class T> constexpr Vec3T<T> operator/(Vec3T<T> a, T s) { return a /= s; }
-template <class T> constexpr T dot(const Vec3T<T>& a, const Vec3T<T>& b) {
+template <class T>
+constexpr Vec3T<T> operator+(Vec3T<T> a, const Vec3T<T>& b) {
+  return a += b;
+}
+template <class T>
+constexpr Vec3T<T> operator-(Vec3T<T> a, const Vec3T<T>& b) {
+  return a -= b;
+}
+template <class T>
+constexpr Vec3T<T> operator-(const Vec3T<T>& a) {
+  return {-a.x, -a.y, -a.z};
+}
+template <class T>
+constexpr Vec3T<T> operator*(Vec3T<T> a, T s) {
+  return a *= s;
+}
+template <class T>
+constexpr Vec3T<T> operator*(T s, Vec3T<T> a) {
+  return a *= s;
+}
+template <class T>
+constexpr Vec3T<T> operator/(Vec3T<T> a, T s) {
+  return a /= s;
+}
+template <class T>
+constexpr T dot(const Vec3T<T>& a, const Vec3T<T>& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;
 }
-template <class T> constexpr T squaredNorm(const Vec3T<T>& a) { return dot(a, a); }
-template <class T> T norm(const Vec3T<T>& a) { return std::sqrt(dot(a, a)); }
-template <class T> constexpr Vec3T<T> cross(const Vec3T<T>& a, const Vec3T<T>& b) {
+template <class T>
+constexpr T squaredNorm(const Vec3T<T>& a) {
+  return dot(a, a);
+}
+template <class T>
+T norm(const Vec3T<T>& a) {
+  return std::sqrt(dot(a, a));
+}
+template <class T>
+constexpr Vec3T<T> cross(const Vec3T<T>& a, const Vec3T<T>& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-template <class T> constexpr Vec3T<T> cwiseMin(const Vec3T<T>& a, const Vec3T<T>& b) {
+template <class T>
+constexpr Vec3T<T> cwiseMin(const Vec3T<T>& a, const Vec3T<T>& b) {
   return {a.x < b.x ? a.x : b.x, a.y < b.y ? a.y : b.y, a.z < b.z ? a.z : b.z};
 }
-template <class T> constexpr Vec3T<T> cwiseMax(const Vec3T<T>& a, const Vec3T<T>& b) {
+template <class T>
+constexpr Vec3T<T> cwiseMax(const Vec3T<T>& a, const Vec3T<T>& b) {
   return {a.x > b.x ? a.x : b.x, a.y > b.y ? a.y : b.y, a.z > b.z ? a.z : b.z};
 }
-template <class T> bool isFinite(const Vec3T<T>& a) {
+template <class T>
+bool isFinite(const Vec3T<T>& a) {
   return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
 }
 

@@ -16,13 +16,14 @@ std::string encodePly(const MixtureSolver& solver) {
   const Index K = solver.phases().count();
   const Index n = s.size();
   std::ostringstream header;
-  header << "ply\nformat binary_little_endian 1.0\ncomment mixsph frame: t = " << solver.time()
-         << " s, step " << solver.stepCount() << "\n";
+  header << "ply\nformat binary_little_endian 1.0\ncomment mixsph frame: t = " << solver.time() << " s, step "
+         << solver.stepCount() << "\n";
   for (Index k = 0; k < K; ++k)
     header << "comment phase " << k << ": " << solver.phases()[k].name << ", rest density "
            << solver.phases()[k].restDensity << " kg/m^3\n";
   header << "element vertex " << n << "\n";
-  for (const char* p : {"x", "y", "z", "vx", "vy", "vz", "density", "pressure"}) header << "property float " << p << "\n";
+  for (const char* p : {"x", "y", "z", "vx", "vy", "vz", "density", "pressure"})
+    header << "property float " << p << "\n";
   for (Index k = 0; k < K; ++k)
     header << "property float alpha_" << k << "\nproperty float u_" << k << "_x\nproperty float u_" << k
            << "_y\nproperty float u_" << k << "_z\n";
@@ -53,13 +54,20 @@ std::string encodePly(const MixtureSolver& solver) {
   forEachParticle(solver.policy(), n, [&](Index i) {
     char* dst = out.data() + start + stride * rank[i];
     float v[8 + 4 * kMaxPhases];
-    v[0] = float(x[i].x); v[1] = float(x[i].y); v[2] = float(x[i].z);
-    v[3] = float(u[i].x); v[4] = float(u[i].y); v[5] = float(u[i].z);
-    v[6] = float(rho[i]); v[7] = float(p[i]);
+    v[0] = float(x[i].x);
+    v[1] = float(x[i].y);
+    v[2] = float(x[i].z);
+    v[3] = float(u[i].x);
+    v[4] = float(u[i].y);
+    v[5] = float(u[i].z);
+    v[6] = float(rho[i]);
+    v[7] = float(p[i]);
     for (Index k = 0; k < K; ++k) {
       const Vec3 w = uk[std::size_t(i) * K + k];
       v[8 + 4 * k] = float(alpha[std::size_t(i) * K + k]);
-      v[9 + 4 * k] = float(w.x); v[10 + 4 * k] = float(w.y); v[11 + 4 * k] = float(w.z);
+      v[9 + 4 * k] = float(w.x);
+      v[10 + 4 * k] = float(w.y);
+      v[11 + 4 * k] = float(w.z);
     }
     std::memcpy(dst, v, floats * 4);
     const std::uint32_t pid = id[i];
@@ -68,6 +76,8 @@ std::string encodePly(const MixtureSolver& solver) {
   return out;
 }
 
-void writePly(const MixtureSolver& solver, const std::string& path) { writeFileAtomically(path, encodePly(solver)); }
+void writePly(const MixtureSolver& solver, const std::string& path) {
+  writeFileAtomically(path, encodePly(solver));
+}
 
 }  // namespace mixsph

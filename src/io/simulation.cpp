@@ -86,7 +86,11 @@ RunResult Simulation::run(const RunLimits& limits, RunOutput* output, ProgressSi
       if ((s + 1) % perFrame == 0 || last) {
         StageTimes mean = frameSum;
         const double inv = 1.0 / double(frameSteps);
-        mean.neighbors *= inv; mean.density *= inv; mean.momentum *= inv; mean.transport *= inv; mean.step *= inv;
+        mean.neighbors *= inv;
+        mean.density *= inv;
+        mean.momentum *= inv;
+        mean.transport *= inv;
+        mean.step *= inv;
         emit(record(++frame, mean, minAlpha, corrected * inv, clamped * inv));
         corrected = clamped = 0;
         frameSum = {};
@@ -105,8 +109,11 @@ RunResult Simulation::run(const RunLimits& limits, RunOutput* output, ProgressSi
   if (result.steps > 0) {
     const double inv = 1.0 / double(result.steps);
     result.meanMs = runSum;
-    result.meanMs.neighbors *= inv; result.meanMs.density *= inv; result.meanMs.momentum *= inv;
-    result.meanMs.transport *= inv; result.meanMs.step *= inv;
+    result.meanMs.neighbors *= inv;
+    result.meanMs.density *= inv;
+    result.meanMs.momentum *= inv;
+    result.meanMs.transport *= inv;
+    result.meanMs.step *= inv;
   }
   if (output) output->writeSummary(summary(result));
   return result;
@@ -122,9 +129,12 @@ schema::Json Simulation::summary(const RunResult& result) const {
   j["source"] = source_;
   j["status"] = result.completed ? "completed" : "blew up";
   if (!result.completed) j["failure"] = result.failure;
-  j["mixsph"] = {{"version", build::version()},   {"commit", build::commit()},
-                 {"precision", build::precision()}, {"build_type", build::buildType()},
-                 {"native_tuning", build::nativeTuning()}, {"compiler", build::compiler()}};
+  j["mixsph"] = {{"version", build::version()},
+                 {"commit", build::commit()},
+                 {"precision", build::precision()},
+                 {"build_type", build::buildType()},
+                 {"native_tuning", build::nativeTuning()},
+                 {"compiler", build::compiler()}};
   j["threads"] = resolvedThreadCount(s.policy());
   j["particles"] = {{"fluid_initial", s.initialParticleCount()},
                     {"fluid_final", s.particleCount()},
@@ -134,8 +144,10 @@ schema::Json Simulation::summary(const RunResult& result) const {
   j["frames"] = result.frames;
   j["simulated_time_s"] = s.time();
   j["wall_time_s"] = result.wallSeconds;
-  j["ms_per_step"] = {{"neighbors", result.meanMs.neighbors}, {"density", result.meanMs.density},
-                      {"momentum", result.meanMs.momentum},   {"transport", result.meanMs.transport},
+  j["ms_per_step"] = {{"neighbors", result.meanMs.neighbors},
+                      {"density", result.meanMs.density},
+                      {"momentum", result.meanMs.momentum},
+                      {"transport", result.meanMs.transport},
                       {"step", result.meanMs.step}};
   j["max_volume_rel_error"] = errors;
   j["derived"] = derivedValues(scene_);

@@ -30,10 +30,10 @@ class ProgressSink {
 
 struct RunResult {
   bool completed = false;
-  std::string failure;             // the blow-up message, if any
+  std::string failure;  // the blow-up message, if any
   std::uint64_t steps = 0, frames = 0;
   double wallSeconds = 0;
-  StageTimes meanMs;               // per step, over the run
+  StageTimes meanMs;                   // per step, over the run
   std::vector<double> maxVolumeError;  // per phase, max over frames of |volume_rel_error|
 };
 

@@ -29,8 +29,8 @@ void StatsWriter::write(const FrameRecord& r) {
     out_ << ',' << std::setprecision(10) << r.volume[k] << ',' << std::setprecision(6) << r.volumeRelError[k] << ','
          << r.minAlpha[k];
   out_ << std::setprecision(5) << ',' << r.msPerStep.neighbors << ',' << r.msPerStep.density << ','
-       << r.msPerStep.momentum << ',' << r.msPerStep.transport << ',' << r.msPerStep.step << ','
-       << std::setprecision(6) << r.correctedParticles << ',' << r.clampedParticles << '\n';
+       << r.msPerStep.momentum << ',' << r.msPerStep.transport << ',' << r.msPerStep.step << ',' << std::setprecision(6)
+       << r.correctedParticles << ',' << r.clampedParticles << '\n';
   out_.flush();
   if (!out_) throw std::runtime_error("cannot write " + path_ + " (disk full?)");
 }

@@ -137,8 +137,13 @@ void MixtureSolver::computeForces() {
   const auto f = store_.get(fields_.f);
   computePairForces(policy_, kernel_, c, neighbors_, s.get(fields_.x), s.get(fields_.u), s.get(fields_.rho),
                     s.get(fields_.p), s.get(fields_.rhoM), f);
-  BoundaryModel::ForceInputs in{s.get(fields_.x), s.get(fields_.u),  s.get(fields_.rho),
-                                s.get(fields_.p), s.get(fields_.rhoM), Real(params_.wallViscosity), epsH2,
+  BoundaryModel::ForceInputs in{s.get(fields_.x),
+                                s.get(fields_.u),
+                                s.get(fields_.rho),
+                                s.get(fields_.p),
+                                s.get(fields_.rhoM),
+                                Real(params_.wallViscosity),
+                                epsH2,
                                 Vec3(params_.gravity)};
   walls_->addForces(policy_, kernel_, in, f);
 }

@@ -28,12 +28,12 @@ struct InitialFluid {
 
 // The fluid particle fields. State fields travel with the particles through the sort.
 struct FluidFields {
-  Vec3FieldId x;            // position (m), stored as three columns
-  FieldId<Real> alpha;      // alpha_k, K per particle, sum 1
-  FieldId<Vec3> uk;         // u_k, phase velocities (m/s), K per particle
-  FieldId<Vec3> u;          // mixture velocity u = sum_k alpha_k u_k (m/s)
-  FieldId<Real> rhoM;       // rest density of the mixture, sum_k alpha_k rho_k
-  FieldId<Index> id;        // stable particle id, 0..N0-1
+  Vec3FieldId x;        // position (m), stored as three columns
+  FieldId<Real> alpha;  // alpha_k, K per particle, sum 1
+  FieldId<Vec3> uk;     // u_k, phase velocities (m/s), K per particle
+  FieldId<Vec3> u;      // mixture velocity u = sum_k alpha_k u_k (m/s)
+  FieldId<Real> rhoM;   // rest density of the mixture, sum_k alpha_k rho_k
+  FieldId<Index> id;    // stable particle id, 0..N0-1
   // Per step (scratch):
   FieldId<Real> rho;        // density estimate rho_i (Eq. 11)
   FieldId<Real> p;          // pressure (Eq. 12)
@@ -46,8 +46,11 @@ struct FluidFields {
 struct StageTimes {
   double neighbors = 0, density = 0, momentum = 0, transport = 0, step = 0;
   StageTimes& operator+=(const StageTimes& o) {
-    neighbors += o.neighbors; density += o.density; momentum += o.momentum;
-    transport += o.transport; step += o.step;
+    neighbors += o.neighbors;
+    density += o.density;
+    momentum += o.momentum;
+    transport += o.transport;
+    step += o.step;
     return *this;
   }
 };
@@ -85,13 +88,13 @@ class MixtureSolver {
   FieldStore& mutableStore() { return store_; }
 
  private:
-  void sortAndFindNeighbors();      // step 1
-  void computeDensityAndPressure(); // steps 2-3
-  void computeForces();             // step 4
-  void updateVelocities();          // steps 5-6
-  void advect();                    // step 7
-  void transportPhases();           // step 8
-  void updateFromFractions();       // step 9
+  void sortAndFindNeighbors();       // step 1
+  void computeDensityAndPressure();  // steps 2-3
+  void computeForces();              // step 4
+  void updateVelocities();           // steps 5-6
+  void advect();                     // step 7
+  void transportPhases();            // step 8
+  void updateFromFractions();        // step 9
   void checkHealth() const;
 
   SolverParams params_;

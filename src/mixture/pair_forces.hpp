@@ -13,9 +13,9 @@ namespace mixsph {
 
 // Constants of the pair forces, hoisted out of the loop.
 struct PairForceParams {
-  Real eta = 0;      // artificial viscosity coefficient of Eq. 14 (m^2/s)
-  Real epsH2 = 0;    // epsilon h^2 of Eq. 14
-  Real V0 = 0;       // rest volume s^3
+  Real eta = 0;    // artificial viscosity coefficient of Eq. 14 (m^2/s)
+  Real epsH2 = 0;  // epsilon h^2 of Eq. 14
+  Real V0 = 0;     // rest volume s^3
 };
 
 // Eq. 13, F^p_i = - sum_j V_i V_j (p_i + p_j) grad W_ij (a positive pressure pushes apart), and

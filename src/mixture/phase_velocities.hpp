@@ -11,20 +11,20 @@
 namespace mixsph {
 
 struct PhaseVelocityInputs {
-  Index phases = 2;                 // K
-  std::span<const Real> rhoK;       // rho_k, K values
+  Index phases = 2;            // K
+  std::span<const Real> rhoK;  // rho_k, K values
   Real dt = 0;
   Vec3 gravity{};
-  Real kd = 0;                      // drag coefficient k_d
-  std::span<const Real> alpha;      // alpha^n, K per particle
-  std::span<const Real> rhoM;       // rho_m,i
-  std::span<const Vec3> f;          // (F^p + F^v) / V_i
-  std::span<const Vec3> control;    // a^ctrl, K per particle, or empty
+  Real kd = 0;                    // drag coefficient k_d
+  std::span<const Real> alpha;    // alpha^n, K per particle
+  std::span<const Real> rhoM;     // rho_m,i
+  std::span<const Vec3> f;        // (F^p + F^v) / V_i
+  std::span<const Vec3> control;  // a^ctrl, K per particle, or empty
   // Equilibrium model only:
-  std::span<const Vec3> u;          // u^n, mixture velocity (may alias PhaseVelocityOutputs::u)
-  std::span<const Real> rho;        // rho_i, so that F / m_i = f_i / rho_i
-  Real separation = 0;              // C_m
-  Real threshold = 0;               // phases below it have no drift
+  std::span<const Vec3> u;    // u^n, mixture velocity (may alias PhaseVelocityOutputs::u)
+  std::span<const Real> rho;  // rho_i, so that F / m_i = f_i / rho_i
+  Real separation = 0;        // C_m
+  Real threshold = 0;         // phases below it have no drift
 };
 
 struct PhaseVelocityOutputs {

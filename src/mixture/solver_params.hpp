@@ -43,23 +43,23 @@ struct TransportParams {
 };
 
 struct SolverParams {
-  double spacing = 0.005;        // s, particle spacing (m); V0 = s^3
-  double supportFactor = 2.0;    // h = supportFactor * s
-  double timeStep = 1e-4;        // dt (s), resolved from the scene's step or CFL factor
-  double speedOfSound = 88.5;    // c_s (m/s)
-  double stiffness = 0.0;        // kappa (Pa per kg/m^3); 0: c_s^2 / 7
-  double viscosity = 0.02;       // eta of the artificial viscosity, Eq. 14 (m^2/s)
-  double wallViscosity = 0.02;   // eta against walls: friction, and damping of wall impacts (m^2/s)
+  double spacing = 0.005;       // s, particle spacing (m); V0 = s^3
+  double supportFactor = 2.0;   // h = supportFactor * s
+  double timeStep = 1e-4;       // dt (s), resolved from the scene's step or CFL factor
+  double speedOfSound = 88.5;   // c_s (m/s)
+  double stiffness = 0.0;       // kappa (Pa per kg/m^3); 0: c_s^2 / 7
+  double viscosity = 0.02;      // eta of the artificial viscosity, Eq. 14 (m^2/s)
+  double wallViscosity = 0.02;  // eta against walls: friction, and damping of wall impacts (m^2/s)
   Vec3d gravity{0.0, -9.81, 0.0};
   MixtureModel model = MixtureModel::Dynamic;
   PressureSolver pressure = PressureSolver::Wcsph;
   BoundaryMethod boundary = BoundaryMethod::Akinci;
-  double separation = 0.05;      // C_m of the equilibrium model (s)
+  double separation = 0.05;  // C_m of the equilibrium model (s)
   DragParams drag;
-  double diffusion = 0.0;        // C_d (m^2/s)
+  double diffusion = 0.0;  // C_d (m^2/s)
   TransportParams transport;
-  double phaseThreshold = 1e-6;  // fraction below which a phase moves with the mixture
-  double epsilon = 0.01;         // regulariser of Eq. 14 and 18
+  double phaseThreshold = 1e-6;         // fraction below which a phase moves with the mixture
+  double epsilon = 0.01;                // regulariser of Eq. 14 and 18
   Box domain{{-1, -1, -1}, {1, 1, 1}};  // fluid leaving it is removed (m)
 
   double supportRadius() const { return supportFactor * spacing; }

@@ -4,8 +4,7 @@
 
 namespace mixsph {
 
-void CellSort::sort(const ExecutionPolicy& policy, const UniformGrid& grid, const Box& domain,
-                    ConstVec3ArrayView x) {
+void CellSort::sort(const ExecutionPolicy& policy, const UniformGrid& grid, const Box& domain, ConstVec3ArrayView x) {
   const Index n = x.size();
   const Index cells = grid.cellCount();
   const Index outside = cells;  // one extra bucket after the last cell

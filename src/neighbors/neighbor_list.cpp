@@ -57,8 +57,7 @@ Index appendWithin(ConstVec3ArrayView t, Index begin, Index end, const Vec3& x, 
     const __m512 dz = _mm512_sub_ps(pz, _mm512_maskz_loadu_ps(valid, t.z + j));
     const __m512 d2 = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)), _mm512_mul_ps(dz, dz));
     const __m512i index = _mm512_add_epi32(_mm512_set1_epi32(int(j)), lane);
-    const __mmask16 hit = _mm512_mask_cmp_ps_mask(valid, d2, limit, _CMP_LT_OQ) &
-                          _mm512_cmpneq_epi32_mask(index, self);
+    const __mmask16 hit = _mm512_mask_cmp_ps_mask(valid, d2, limit, _CMP_LT_OQ) & _mm512_cmpneq_epi32_mask(index, self);
     _mm512_storeu_si512(static_cast<void*>(out + m), _mm512_maskz_compress_epi32(hit, index));
     m += Index(__builtin_popcount(unsigned(hit)));
   }
@@ -122,7 +121,8 @@ std::vector<std::uint8_t> targetsNearCells(const UniformGrid& grid, std::span<co
         if (targetCellStart[c] == targetCellStart[c + 1]) continue;
         for (int dz = std::max(z - 1, 0); dz <= std::min(z + 1, d[2] - 1); ++dz)
           for (int dy = std::max(y - 1, 0); dy <= std::min(y + 1, d[1] - 1); ++dy)
-            for (int dx = std::max(x - 1, 0); dx <= std::min(x + 1, d[0] - 1); ++dx) near[grid.cellIndex(dx, dy, dz)] = 1;
+            for (int dx = std::max(x - 1, 0); dx <= std::min(x + 1, d[0] - 1); ++dx)
+              near[grid.cellIndex(dx, dy, dz)] = 1;
       }
   return near;
 }
@@ -215,9 +215,9 @@ bool gatherCandidates(const UniformGrid& grid, int cx, int cy, int cz, ConstVec3
 
 }  // namespace
 
-void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid& grid, Real h,
-                               ConstVec3ArrayView query, std::span<const Index> queryCellStart,
-                               ConstVec3ArrayView targets, std::span<const Index> targetCellStart, bool excludeSelf,
+void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid& grid, Real h, ConstVec3ArrayView query,
+                               std::span<const Index> queryCellStart, ConstVec3ArrayView targets,
+                               std::span<const Index> targetCellStart, bool excludeSelf,
                                std::span<const std::uint8_t> cellsNearTargets) {
   const Index n = query.size();
   const Real h2 = h * h;
@@ -305,8 +305,8 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
               scan([&](Index b, Index e, Index* o) { return appendWithin(buf, b, e, xi, h2, skip, o); }, 0, buf.count);
             } else {
               grid.forEachNeighborRow(xi, [&](Index r0, Index r1) {
-                scan([&](Index b, Index e, Index* o) { return appendWithin(targets, b, e, xi, h2, skip, o); },
-                     cs[r0], cs[r1 + 1]);
+                scan([&](Index b, Index e, Index* o) { return appendWithin(targets, b, e, xi, h2, skip, o); }, cs[r0],
+                     cs[r1 + 1]);
               });
             }
           }

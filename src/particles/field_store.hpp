@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "core/parallel.hpp"
-#include "core/vec3_array.hpp"
 #include "core/vec3.hpp"
+#include "core/vec3_array.hpp"
 
 namespace mixsph {
 
@@ -50,9 +50,7 @@ class FieldStore {
     return {add<Real>(name + ".x", 1, role), add<Real>(name + ".y", 1, role), add<Real>(name + ".z", 1, role)};
   }
   Vec3ArrayView get(Vec3FieldId id) { return {get(id.x).data(), get(id.y).data(), get(id.z).data(), size_}; }
-  ConstVec3ArrayView get(Vec3FieldId id) const {
-    return {get(id.x).data(), get(id.y).data(), get(id.z).data(), size_};
-  }
+  ConstVec3ArrayView get(Vec3FieldId id) const { return {get(id.x).data(), get(id.y).data(), get(id.z).data(), size_}; }
 
   template <class T>
   std::span<T> get(FieldId<T> id) {

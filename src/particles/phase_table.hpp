@@ -20,9 +20,12 @@ inline constexpr Index kMaxPhases = 16;
 template <class Fn>
 decltype(auto) dispatchPhaseCount(Index K, Fn&& fn) {
   switch (K) {
-    case 2: return fn(std::integral_constant<Index, 2>{});
-    case 3: return fn(std::integral_constant<Index, 3>{});
-    default: return fn(std::integral_constant<Index, 0>{});
+    case 2:
+      return fn(std::integral_constant<Index, 2>{});
+    case 3:
+      return fn(std::integral_constant<Index, 3>{});
+    default:
+      return fn(std::integral_constant<Index, 0>{});
   }
 }
 template <Index KC>
@@ -32,8 +35,8 @@ constexpr Index phaseCount(Index K) {
 
 struct Phase {
   std::string name;
-  double restDensity = 1000.0;            // rho_k, kg/m^3, > 0
-  Vec3d color{0.5, 0.5, 0.5};  // display colour, RGB in [0, 1]
+  double restDensity = 1000.0;  // rho_k, kg/m^3, > 0
+  Vec3d color{0.5, 0.5, 0.5};   // display colour, RGB in [0, 1]
 };
 
 class PhaseTable {

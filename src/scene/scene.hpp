@@ -12,18 +12,18 @@
 namespace mixsph {
 
 struct TimeSpec {
-  std::optional<double> step;   // dt (s); or
-  std::optional<double> cfl;    // c_CFL with dt = c_CFL h / c_s (the paper: 0.5 to 2)
-  double end = 1.0;             // simulated time (s)
-  double frameRate = 25.0;      // frames per simulated second
+  std::optional<double> step;  // dt (s); or
+  std::optional<double> cfl;   // c_CFL with dt = c_CFL h / c_s (the paper: 0.5 to 2)
+  double end = 1.0;            // simulated time (s)
+  double frameRate = 25.0;     // frames per simulated second
 };
 
 // A region filled with fluid particles on a lattice of the particle spacing.
 struct FluidBlockSpec {
   std::string type = "box";
-  Vec3d min, max;                // box corners (m)
-  std::vector<double> fractions; // alpha_k, one per phase, summing to 1
-  Vec3d velocity;                // initial velocity of every phase (m/s)
+  Vec3d min, max;                 // box corners (m)
+  std::vector<double> fractions;  // alpha_k, one per phase, summing to 1
+  Vec3d velocity;                 // initial velocity of every phase (m/s)
 };
 
 // A wall sampled with boundary particles.
@@ -42,7 +42,7 @@ struct Scene {
   std::string name;
   std::string description;
   std::vector<Phase> phases;
-  SolverParams solver;   // particles, model and its sub-objects
+  SolverParams solver;  // particles, model and its sub-objects
   TimeSpec time;
   Box domain{{0, 0, 0}, {1, 1, 1}};
   std::vector<FluidBlockSpec> fluid;

@@ -91,7 +91,8 @@ std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string&
   SampledScene s = sampleScene(scene, where);
   std::unique_ptr<BoundaryModel> walls;
   switch (scene.solver.boundary) {
-    case BoundaryMethod::Akinci: walls = std::make_unique<AkinciBoundary>(BoundaryParticles(s.walls));
+    case BoundaryMethod::Akinci:
+      walls = std::make_unique<AkinciBoundary>(BoundaryParticles(s.walls));
   }
   return std::make_unique<MixtureSolver>(scene.solver, PhaseTable(scene.phases), s.fluid, std::move(walls), policy);
 }

@@ -76,8 +76,7 @@ void validateRelations(Scene& s) {
     for (int d = 0; d < 3; ++d)
       check(s.phases[k].color[d] >= 0 && s.phases[k].color[d] <= 1, p + ".color", "components must be in [0, 1]");
   }
-  for (int d = 0; d < 3; ++d)
-    check(s.domain.lo[d] < s.domain.hi[d], "domain", "min must be below max on every axis");
+  for (int d = 0; d < 3; ++d) check(s.domain.lo[d] < s.domain.hi[d], "domain", "min must be below max on every axis");
   const double tol = 1e-9;
   for (std::size_t b = 0; b < s.fluid.size(); ++b) {
     const FluidBlockSpec& f = s.fluid[b];
@@ -87,8 +86,7 @@ void validateRelations(Scene& s) {
           "must have one value per phase (" + std::to_string(K) + "), got " + std::to_string(f.fractions.size()));
     double sum = 0;
     for (double a : f.fractions) sum += a;
-    check(std::abs(sum - 1.0) <= 1e-6, p + ".fractions",
-          "must sum to 1, got " + schema::dump(Json(sum)));
+    check(std::abs(sum - 1.0) <= 1e-6, p + ".fractions", "must sum to 1, got " + schema::dump(Json(sum)));
     check(inside(f.min, f.max, s.domain, tol), p,
           "the region " + boxText(f.min, f.max) + " lies outside the domain " + boxText(s.domain.lo, s.domain.hi));
     for (std::size_t o = 0; o < b; ++o) {
@@ -106,9 +104,9 @@ void validateRelations(Scene& s) {
     for (std::size_t f = 0; f < wall.open.size(); ++f)
       check(faces.count(wall.open[f]) == 1, schema::elementPath(p + ".open", f),
             "unknown face \"" + wall.open[f] + "\"; valid: -x, +x, -y, +y, -z, +z");
-    check(inside(wall.min, wall.max, s.domain, tol), p,
-          "the region " + boxText(wall.min, wall.max) + " lies outside the domain " +
-              boxText(s.domain.lo, s.domain.hi));
+    check(
+        inside(wall.min, wall.max, s.domain, tol), p,
+        "the region " + boxText(wall.min, wall.max) + " lies outside the domain " + boxText(s.domain.lo, s.domain.hi));
   }
   for (std::size_t f = 0; f < s.output.formats.size(); ++f)
     check(s.output.formats[f] == "ply", schema::elementPath("output.formats", f),
@@ -150,14 +148,14 @@ void applyOverride(Json& doc, const std::string& assignment) {
       if (!isIndex(part)) throw InputError("--set " + assignment, "\"" + part + "\" is not an index of an array");
       const std::size_t idx = std::stoul(part);
       if (idx > node->size())
-        throw InputError("--set " + assignment, "index " + part + " is past the end (" +
-                                                    std::to_string(node->size()) + " items; " +
-                                                    std::to_string(node->size()) + " appends one)");
+        throw InputError("--set " + assignment, "index " + part + " is past the end (" + std::to_string(node->size()) +
+                                                    " items; " + std::to_string(node->size()) + " appends one)");
       if (idx == node->size()) node->push_back(nullptr);
       node = &(*node)[idx];
     } else {
       if (node->is_null()) *node = Json::object();
-      if (!node->is_object()) throw InputError("--set " + assignment, "\"" + part + "\" is inside a value, not an object");
+      if (!node->is_object())
+        throw InputError("--set " + assignment, "\"" + part + "\" is inside a value, not an object");
       node = &(*node)[part];
     }
     if (last) *node = value;
@@ -194,7 +192,9 @@ Scene loadScene(const std::string& file, const std::vector<std::string>& overrid
   return readScene(doc, file);
 }
 
-Json resolvedScene(const Scene& scene) { return sceneSchema().write(scene); }
+Json resolvedScene(const Scene& scene) {
+  return sceneSchema().write(scene);
+}
 
 Json derivedValues(const Scene& scene) {
   return {{"time_step", scene.solver.timeStep},

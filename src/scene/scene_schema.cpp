@@ -15,16 +15,22 @@ Object<Scene> buildSceneSchema() {
   phase.text("name", &Phase::name, {.doc = "Name used in output columns and attributes.", .required = true})
       .number("density", &Phase::restDensity,
               {.unit = "kg/m^3", .doc = "Rest density rho_k.", .min = 0, .minExclusive = true, .required = true})
-      .vector3("color", &Phase::color, {.unit = "RGB in [0, 1]", .doc = "Display colour, blended by fraction in renders."});
+      .vector3("color", &Phase::color,
+               {.unit = "RGB in [0, 1]", .doc = "Display colour, blended by fraction in renders."});
 
   Object<SolverParams> particles("discretisation");
   particles
       .number("spacing", &SolverParams::spacing,
-              {.unit = "m", .doc = "Particle spacing s; the rest volume is V0 = s^3.", .min = 0, .minExclusive = true,
+              {.unit = "m",
+               .doc = "Particle spacing s; the rest volume is V0 = s^3.",
+               .min = 0,
+               .minExclusive = true,
                .required = true})
       .number("support_factor", &SolverParams::supportFactor,
-              {.unit = "", .doc = "Kernel support radius h in units of s (cubic spline, h = 2 s in the paper).",
-               .min = 1, .max = 4});
+              {.unit = "",
+               .doc = "Kernel support radius h in units of s (cubic spline, h = 2 s in the paper).",
+               .min = 1,
+               .max = 4});
 
   Object<DragParams> drag("inter-phase drag, Eq. 3 and 16");
   drag.number("coefficient", &DragParams::coefficient,
@@ -55,15 +61,18 @@ Object<Scene> buildSceneSchema() {
       .choice("boundary", &SolverParams::boundary, {{"akinci", BoundaryMethod::Akinci}},
               {.doc = "Wall model: boundary particles with Akinci volumes and pressure mirroring."})
       .number("speed_of_sound", &SolverParams::speedOfSound,
-              {.unit = "m/s", .doc = "c_s; stiffness kappa = c_s^2 / 7 and dt = c_CFL h / c_s.", .min = 0,
+              {.unit = "m/s",
+               .doc = "c_s; stiffness kappa = c_s^2 / 7 and dt = c_CFL h / c_s.",
+               .min = 0,
                .minExclusive = true})
       .number("stiffness", &SolverParams::stiffness,
               {.unit = "Pa m^3/kg", .doc = "kappa of Eq. 12; 0 derives it from the speed of sound.", .min = 0})
       .number("viscosity", &SolverParams::viscosity,
               {.unit = "m^2/s", .doc = "eta of the artificial viscosity (Eq. 14).", .min = 0})
       .number("wall_viscosity", &SolverParams::wallViscosity,
-              {.unit = "m^2/s", .doc = "eta of the same viscosity against walls: wall friction, and the damping that "
-                                    "keeps fast particles from piercing walls at large time steps; 0 = free slip.",
+              {.unit = "m^2/s",
+               .doc = "eta of the same viscosity against walls: wall friction, and the damping that "
+                      "keeps fast particles from piercing walls at large time steps; 0 = free slip.",
                .min = 0})
       .vector3("gravity", &SolverParams::gravity, {.unit = "m/s^2", .doc = "Gravitational acceleration g."})
       .object("drag", &SolverParams::drag, drag, {.doc = "Inter-phase drag."})
@@ -73,35 +82,50 @@ Object<Scene> buildSceneSchema() {
       .number("separation", &SolverParams::separation,
               {.unit = "s", .doc = "C_m of the equilibrium model's drift (0.05 in the paper's comparison).", .min = 0})
       .number("phase_threshold", &SolverParams::phaseThreshold,
-              {.unit = "", .doc = "A phase whose fraction is below this carries the mixture velocity (no drift).",
-               .min = 0, .max = 0.01})
+              {.unit = "",
+               .doc = "A phase whose fraction is below this carries the mixture velocity (no drift).",
+               .min = 0,
+               .max = 0.01})
       .number("epsilon", &SolverParams::epsilon,
-              {.unit = "", .doc = "Regulariser eps of Eq. 14 and 18 (times h^2).", .min = 0, .max = 1,
+              {.unit = "",
+               .doc = "Regulariser eps of Eq. 14 and 18 (times h^2).",
+               .min = 0,
+               .max = 1,
                .minExclusive = true});
 
   Object<TimeSpec> time("time stepping and output rate");
   time.number("step", &TimeSpec::step,
               {.unit = "s", .doc = "Time step dt. Give this or `cfl`, not both.", .min = 0, .minExclusive = true})
       .number("cfl", &TimeSpec::cfl,
-              {.unit = "", .doc = "c_CFL with dt = c_CFL h / c_s (the paper uses 0.5 to 2). Used when `step` is unset; "
-                                  "1 if neither is given.",
-               .min = 0, .max = 4, .minExclusive = true})
+              {.unit = "",
+               .doc = "c_CFL with dt = c_CFL h / c_s (the paper uses 0.5 to 2). Used when `step` is unset; "
+                      "1 if neither is given.",
+               .min = 0,
+               .max = 4,
+               .minExclusive = true})
       .number("end", &TimeSpec::end, {.unit = "s", .doc = "Simulated time to reach.", .min = 0, .minExclusive = true})
       .number("frame_rate", &TimeSpec::frameRate,
-              {.unit = "1/s", .doc = "Frames written per simulated second (the paper: 400 steps a frame).", .min = 0,
+              {.unit = "1/s",
+               .doc = "Frames written per simulated second (the paper: 400 steps a frame).",
+               .min = 0,
                .minExclusive = true});
 
   Object<Box> domain("simulation domain");
   domain.vector3("min", &Box::lo, {.unit = "m", .doc = "Lower corner.", .required = true})
-      .vector3("max", &Box::hi, {.unit = "m", .doc = "Upper corner. Fluid farther than the support radius outside the domain is removed.",
-                                 .required = true});
+      .vector3("max", &Box::hi,
+               {.unit = "m",
+                .doc = "Upper corner. Fluid farther than the support radius outside the domain is removed.",
+                .required = true});
 
   Object<FluidBlockSpec> box("a box of fluid");
   box.vector3("min", &FluidBlockSpec::min, {.unit = "m", .doc = "Lower corner.", .required = true})
       .vector3("max", &FluidBlockSpec::max, {.unit = "m", .doc = "Upper corner.", .required = true})
       .numbers("fractions", &FluidBlockSpec::fractions,
-               {.doc = "Volume fraction of each phase, in the order of `phases`; they sum to 1.", .minItems = 1,
-                .min = 0, .max = 1, .required = true})
+               {.doc = "Volume fraction of each phase, in the order of `phases`; they sum to 1.",
+                .minItems = 1,
+                .min = 0,
+                .max = 1,
+                .required = true})
       .vector3("velocity", &FluidBlockSpec::velocity, {.unit = "m/s", .doc = "Initial velocity of every phase."});
 
   Object<WallSpec> tank("a container: a hollow box holding fluid inside");

@@ -31,9 +31,12 @@ void requireType(const Json& j, Json::value_t type, const char* name, const std:
 std::string rangeText(const NumberSpec& spec) {
   const bool lo = spec.min > -kInf, hi = spec.max < kInf;
   std::ostringstream s;
-  if (lo && hi) s << (spec.minExclusive ? "(" : "[") << spec.min << ", " << spec.max << "]";
-  else if (lo) s << (spec.minExclusive ? "> " : ">= ") << spec.min;
-  else if (hi) s << "<= " << spec.max;
+  if (lo && hi)
+    s << (spec.minExclusive ? "(" : "[") << spec.min << ", " << spec.max << "]";
+  else if (lo)
+    s << (spec.minExclusive ? "> " : ">= ") << spec.min;
+  else if (hi)
+    s << "<= " << spec.max;
   return s.str();
 }
 

@@ -29,8 +29,7 @@ std::string elementPath(const std::string& base, std::size_t index);
 // A scene error at a JSON path; InputError's `where` is filled in by the loader (file name).
 class PathError : public std::runtime_error {
  public:
-  PathError(std::string path, const std::string& what)
-      : std::runtime_error(what), path_(std::move(path)) {}
+  PathError(std::string path, const std::string& what) : std::runtime_error(what), path_(std::move(path)) {}
   const std::string& path() const { return path_; }
 
  private:
@@ -87,109 +86,123 @@ class Object {
       : title_(std::move(title)), description_(std::move(description)) {}
 
   Object& number(std::string key, double T::*m, NumberSpec spec) {
-    return add(std::move(key), "number", spec.unit, rangeText(spec), spec.doc, spec.required,
-               [m, spec](const Json& j, T& t, const std::string& p) { t.*m = readNumber(j, spec, p); },
-               [m](const T& t) { return Json(t.*m); });
+    return add(
+        std::move(key), "number", spec.unit, rangeText(spec), spec.doc, spec.required,
+        [m, spec](const Json& j, T& t, const std::string& p) { t.*m = readNumber(j, spec, p); },
+        [m](const T& t) { return Json(t.*m); });
   }
   // A number that may be left out (or set to null): then the member stays empty.
   Object& number(std::string key, std::optional<double> T::*m, NumberSpec spec) {
-    return add(std::move(key), "number or null", spec.unit, rangeText(spec), spec.doc, false,
-               [m, spec](const Json& j, T& t, const std::string& p) {
-                 if (j.is_null()) t.*m = std::nullopt;
-                 else t.*m = readNumber(j, spec, p);
-               },
-               [m](const T& t) { return (t.*m) ? Json(*(t.*m)) : Json(nullptr); });
+    return add(
+        std::move(key), "number or null", spec.unit, rangeText(spec), spec.doc, false,
+        [m, spec](const Json& j, T& t, const std::string& p) {
+          if (j.is_null())
+            t.*m = std::nullopt;
+          else
+            t.*m = readNumber(j, spec, p);
+        },
+        [m](const T& t) { return (t.*m) ? Json(*(t.*m)) : Json(nullptr); });
   }
   Object& integer(std::string key, int T::*m, IntSpec spec) {
     std::string range = "[" + std::to_string(spec.min) + ", " + std::to_string(spec.max) + "]";
     if (spec.max == std::numeric_limits<int>::max()) range = ">= " + std::to_string(spec.min);
-    return add(std::move(key), "integer", "", range, spec.doc, spec.required,
-               [m, spec](const Json& j, T& t, const std::string& p) {
-                 if (!j.is_number_integer() && !(j.is_number_float() && double(j) == double(std::int64_t(double(j)))))
-                   throw PathError(p, "must be an integer, got " + dump(j));
-                 const double v = j.get<double>();
-                 if (v < spec.min || v > spec.max)
-                   throw PathError(p, "must be in [" + std::to_string(spec.min) + ", " + std::to_string(spec.max) +
-                                          "], got " + dump(j));
-                 t.*m = int(v);
-               },
-               [m](const T& t) { return Json(t.*m); });
+    return add(
+        std::move(key), "integer", "", range, spec.doc, spec.required,
+        [m, spec](const Json& j, T& t, const std::string& p) {
+          if (!j.is_number_integer() && !(j.is_number_float() && double(j) == double(std::int64_t(double(j)))))
+            throw PathError(p, "must be an integer, got " + dump(j));
+          const double v = j.get<double>();
+          if (v < spec.min || v > spec.max)
+            throw PathError(
+                p, "must be in [" + std::to_string(spec.min) + ", " + std::to_string(spec.max) + "], got " + dump(j));
+          t.*m = int(v);
+        },
+        [m](const T& t) { return Json(t.*m); });
   }
   Object& boolean(std::string key, bool T::*m, TextSpec spec) {
-    return add(std::move(key), "boolean", "", "", spec.doc, spec.required,
-               [m](const Json& j, T& t, const std::string& p) {
-                 requireType(j, Json::value_t::boolean, "true or false", p);
-                 t.*m = j.get<bool>();
-               },
-               [m](const T& t) { return Json(t.*m); });
+    return add(
+        std::move(key), "boolean", "", "", spec.doc, spec.required,
+        [m](const Json& j, T& t, const std::string& p) {
+          requireType(j, Json::value_t::boolean, "true or false", p);
+          t.*m = j.get<bool>();
+        },
+        [m](const T& t) { return Json(t.*m); });
   }
   Object& text(std::string key, std::string T::*m, TextSpec spec) {
-    return add(std::move(key), "string", "", "", spec.doc, spec.required,
-               [m](const Json& j, T& t, const std::string& p) {
-                 requireType(j, Json::value_t::string, "a string", p);
-                 t.*m = j.get<std::string>();
-               },
-               [m](const T& t) { return Json(t.*m); });
+    return add(
+        std::move(key), "string", "", "", spec.doc, spec.required,
+        [m](const Json& j, T& t, const std::string& p) {
+          requireType(j, Json::value_t::string, "a string", p);
+          t.*m = j.get<std::string>();
+        },
+        [m](const T& t) { return Json(t.*m); });
   }
   // A method or mode chosen by name; an unknown name is answered with the valid ones.
   template <class E>
   Object& choice(std::string key, E T::*m, std::vector<std::pair<std::string, E>> options, TextSpec spec) {
     std::string names;
     for (const auto& o : options) names += (names.empty() ? "" : " | ") + ("`" + o.first + "`");
-    return add(std::move(key), "string", "", names, spec.doc, spec.required,
-               [m, options, names](const Json& j, T& t, const std::string& p) {
-                 requireType(j, Json::value_t::string, "a string", p);
-                 for (const auto& o : options)
-                   if (o.first == j.get<std::string>()) {
-                     t.*m = o.second;
-                     return;
-                   }
-                 throw PathError(p, "unknown value " + dump(j) + "; valid: " + names);
-               },
-               [m, options](const T& t) {
-                 for (const auto& o : options)
-                   if (o.second == t.*m) return Json(o.first);
-                 return Json(nullptr);
-               });
+    return add(
+        std::move(key), "string", "", names, spec.doc, spec.required,
+        [m, options, names](const Json& j, T& t, const std::string& p) {
+          requireType(j, Json::value_t::string, "a string", p);
+          for (const auto& o : options)
+            if (o.first == j.get<std::string>()) {
+              t.*m = o.second;
+              return;
+            }
+          throw PathError(p, "unknown value " + dump(j) + "; valid: " + names);
+        },
+        [m, options](const T& t) {
+          for (const auto& o : options)
+            if (o.second == t.*m) return Json(o.first);
+          return Json(nullptr);
+        });
   }
   Object& vector3(std::string key, Vec3d T::*m, NumberSpec spec) {
-    return add(std::move(key), "[x, y, z]", spec.unit, "", spec.doc, spec.required,
-               [m](const Json& j, T& t, const std::string& p) { t.*m = readVector3(j, p); },
-               [m](const T& t) { return Json::array({(t.*m).x, (t.*m).y, (t.*m).z}); });
+    return add(
+        std::move(key), "[x, y, z]", spec.unit, "", spec.doc, spec.required,
+        [m](const Json& j, T& t, const std::string& p) { t.*m = readVector3(j, p); },
+        [m](const T& t) {
+          return Json::array({(t.*m).x, (t.*m).y, (t.*m).z});
+        });
   }
   Object& numbers(std::string key, std::vector<double> T::*m, ListSpec spec) {
     std::string range = itemsText(spec);
     if (spec.min > -kInf || spec.max < kInf)
       range += (range.empty() ? "" : ", ") + std::string("each ") + rangeText({.min = spec.min, .max = spec.max});
-    return add(std::move(key), "array of numbers", spec.unit, range, spec.doc, spec.required,
-               [m, spec](const Json& j, T& t, const std::string& p) {
-                 requireType(j, Json::value_t::array, "an array", p);
-                 checkCount(j, spec, p);
-                 std::vector<double> v;
-                 for (std::size_t i = 0; i < j.size(); ++i)
-                   v.push_back(readNumber(j[i], {.min = spec.min, .max = spec.max}, elementPath(p, i)));
-                 t.*m = std::move(v);
-               },
-               [m](const T& t) { return Json(t.*m); });
+    return add(
+        std::move(key), "array of numbers", spec.unit, range, spec.doc, spec.required,
+        [m, spec](const Json& j, T& t, const std::string& p) {
+          requireType(j, Json::value_t::array, "an array", p);
+          checkCount(j, spec, p);
+          std::vector<double> v;
+          for (std::size_t i = 0; i < j.size(); ++i)
+            v.push_back(readNumber(j[i], {.min = spec.min, .max = spec.max}, elementPath(p, i)));
+          t.*m = std::move(v);
+        },
+        [m](const T& t) { return Json(t.*m); });
   }
   Object& strings(std::string key, std::vector<std::string> T::*m, ListSpec spec) {
-    return add(std::move(key), "array of strings", "", itemsText(spec), spec.doc, spec.required,
-               [m, spec](const Json& j, T& t, const std::string& p) {
-                 requireType(j, Json::value_t::array, "an array", p);
-                 checkCount(j, spec, p);
-                 std::vector<std::string> v;
-                 for (std::size_t i = 0; i < j.size(); ++i) {
-                   requireType(j[i], Json::value_t::string, "a string", elementPath(p, i));
-                   v.push_back(j[i].template get<std::string>());
-                 }
-                 t.*m = std::move(v);
-               },
-               [m](const T& t) { return Json(t.*m); });
+    return add(
+        std::move(key), "array of strings", "", itemsText(spec), spec.doc, spec.required,
+        [m, spec](const Json& j, T& t, const std::string& p) {
+          requireType(j, Json::value_t::array, "an array", p);
+          checkCount(j, spec, p);
+          std::vector<std::string> v;
+          for (std::size_t i = 0; i < j.size(); ++i) {
+            requireType(j[i], Json::value_t::string, "a string", elementPath(p, i));
+            v.push_back(j[i].template get<std::string>());
+          }
+          t.*m = std::move(v);
+        },
+        [m](const T& t) { return Json(t.*m); });
   }
   template <class S>
   Object& object(std::string key, S T::*m, const Object<S>& sub, TextSpec spec) {
     const std::string k = key;
-    add(std::move(key), "object", "", "", spec.doc, spec.required,
+    add(
+        std::move(key), "object", "", "", spec.doc, spec.required,
         [m, sub](const Json& j, T& t, const std::string& p) { sub.read(j, t.*m, p); },
         [m, sub](const T& t) { return sub.write(t.*m); });
     members_.back().document = [sub, k](std::vector<SectionDoc>& out, const std::string& base) {
@@ -200,7 +213,8 @@ class Object {
   template <class S>
   Object& list(std::string key, std::vector<S> T::*m, const Object<S>& element, ListSpec spec) {
     const std::string k = key;
-    add(std::move(key), "array of objects", "", itemsText(spec), spec.doc, spec.required,
+    add(
+        std::move(key), "array of objects", "", itemsText(spec), spec.doc, spec.required,
         [m, element, spec](const Json& j, T& t, const std::string& p) {
           requireType(j, Json::value_t::array, "an array", p);
           checkCount(j, spec, p);
@@ -226,7 +240,8 @@ class Object {
     std::string names;
     for (const auto& a : types) names += (names.empty() ? "" : " | ") + ("`" + a.first + "`");
     const std::string k = key;
-    add(std::move(key), "array of objects with `type`", "", itemsText(spec), spec.doc + " Types: " + names + ".",
+    add(
+        std::move(key), "array of objects with `type`", "", itemsText(spec), spec.doc + " Types: " + names + ".",
         spec.required,
         [m, typeMember, types, spec, names](const Json& j, T& t, const std::string& p) {
           requireType(j, Json::value_t::array, "an array", p);
@@ -315,10 +330,17 @@ class Object {
   };
 
   template <class R, class W>
-  Object& add(std::string key, std::string type, std::string unit, std::string range, std::string doc,
-              bool required, R read, W write) {
-    members_.push_back({std::move(key), std::move(type), std::move(unit), std::move(range), std::move(doc),
-                        required, std::move(read), std::move(write), {}});
+  Object& add(std::string key, std::string type, std::string unit, std::string range, std::string doc, bool required,
+              R read, W write) {
+    members_.push_back({std::move(key),
+                        std::move(type),
+                        std::move(unit),
+                        std::move(range),
+                        std::move(doc),
+                        required,
+                        std::move(read),
+                        std::move(write),
+                        {}});
     return *this;
   }
   const Member* find(const std::string& key) const {
@@ -334,7 +356,8 @@ class Object {
   static std::string itemsText(const ListSpec& spec) {
     if (spec.minItems == 0 && spec.maxItems == std::numeric_limits<std::size_t>::max()) return "";
     if (spec.minItems == spec.maxItems) return std::to_string(spec.minItems) + " items";
-    if (spec.maxItems == std::numeric_limits<std::size_t>::max()) return ">= " + std::to_string(spec.minItems) + " items";
+    if (spec.maxItems == std::numeric_limits<std::size_t>::max())
+      return ">= " + std::to_string(spec.minItems) + " items";
     return std::to_string(spec.minItems) + " to " + std::to_string(spec.maxItems) + " items";
   }
   static void checkCount(const Json& j, const ListSpec& spec, const std::string& p) {

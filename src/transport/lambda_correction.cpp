@@ -8,7 +8,9 @@ namespace mixsph {
 namespace {
 
 // min(a, b) without a branch, symmetric in a and b to the last bit (lambda_ij = lambda_ji).
-inline Real pairMin(Real a, Real b) { return Real(0.5) * (a + b - std::abs(a - b)); }
+inline Real pairMin(Real a, Real b) {
+  return Real(0.5) * (a + b - std::abs(a - b));
+}
 
 // Adds dt sum_j (lambda_ij - lambda_ij of the previous round) T_ij to particle i's prediction;
 // returns whether a fraction is negative.
@@ -71,8 +73,7 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
   const Real* lambda = lambda_.data();
   const Real* before = lambdaBefore_.data();
   const Real dt = in.dt;
-  for (report.iterations = 0; int(report.iterations) < maxIterations_ && !negativeList_.empty();
-       ++report.iterations) {
+  for (report.iterations = 0; int(report.iterations) < maxIterations_ && !negativeList_.empty(); ++report.iterations) {
     // Eq. 21 on the particles that went negative; Delta alpha = alpha~ - alpha^n.
     forEachParticle(policy, Index(negativeList_.size()), [&](Index t) {
       const Index i = negativeList_[t];
@@ -101,8 +102,8 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
     dispatchPhaseCount(K, [&](auto KC) {
       forEachParticle(policy, Index(dirtyList_.size()), [&](Index t) {
         const Index i = dirtyList_[t];
-        negative_[i] = correctPrediction<KC>(neighbors, i, K, dt, lambda, before, fluxes_.data(),
-                                             &alphaNext[std::size_t(i) * K]);
+        negative_[i] =
+            correctPrediction<KC>(neighbors, i, K, dt, lambda, before, fluxes_.data(), &alphaNext[std::size_t(i) * K]);
       });
     });
     // The lambdas of this round become the reference of the next; only re-predicted particles

@@ -21,15 +21,15 @@
 namespace mixsph {
 
 struct TransportInputs {
-  Index phases = 2;                    // K
+  Index phases = 2;  // K
   Real dt = 0, V0 = 0;
-  Real diffusion = 0;                  // C_d
-  Real epsH2 = 0;                      // eps h^2
+  Real diffusion = 0;  // C_d
+  Real epsH2 = 0;      // eps h^2
   const CubicSplineKernel* kernel = nullptr;
   const NeighborList* neighbors = nullptr;
-  ConstVec3ArrayView x;                // positions the fluxes are evaluated at
-  std::span<const Real> alpha;         // alpha^n, K per particle
-  std::span<const Vec3> drift;         // alpha_k u_mk of phases 0..K-2, K-1 per particle
+  ConstVec3ArrayView x;         // positions the fluxes are evaluated at
+  std::span<const Real> alpha;  // alpha^n, K per particle
+  std::span<const Vec3> drift;  // alpha_k u_mk of phases 0..K-2, K-1 per particle
 };
 
 // What a pair's fluxes share across phases: grad W_ij and the diffusion factor
@@ -58,7 +58,9 @@ inline FluxGeometry fluxGeometry(const CubicSplineKernel& kernel, Real twoCdV0, 
 inline std::size_t pairFluxSlot(const NeighborList& list, Index i) {
   return std::size_t(list.offsets()[i]) + std::size_t(kLanes - 1) * i;
 }
-inline std::size_t pairFluxSlots(const NeighborList& list) { return pairFluxSlot(list, list.size()); }
+inline std::size_t pairFluxSlots(const NeighborList& list) {
+  return pairFluxSlot(list, list.size());
+}
 
 template <Index KC, class Weight, class Flux = Real>
 inline bool predictParticle(const TransportInputs& in, const CubicSplineKernel& kernel, Index i, Weight&& weight,

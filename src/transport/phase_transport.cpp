@@ -23,9 +23,12 @@ class NoCorrection final : public TransportScheme {
 
 std::unique_ptr<TransportScheme> makeTransportScheme(const TransportParams& params) {
   switch (params.correction) {
-    case TransportCorrection::Lambda: return std::make_unique<LambdaCorrection>(params.maxIterations);
-    case TransportCorrection::OldFix: return std::make_unique<OldFixCorrection>();
-    case TransportCorrection::None: return std::make_unique<NoCorrection>();
+    case TransportCorrection::Lambda:
+      return std::make_unique<LambdaCorrection>(params.maxIterations);
+    case TransportCorrection::OldFix:
+      return std::make_unique<OldFixCorrection>();
+    case TransportCorrection::None:
+      return std::make_unique<NoCorrection>();
   }
   return nullptr;
 }
@@ -35,7 +38,8 @@ void predictUnscaled(const ExecutionPolicy& policy, const TransportInputs& in, s
   const CubicSplineKernel kernel = *in.kernel;
   dispatchPhaseCount(K, [&](auto KC) {
     forEachParticle(policy, in.x.size(), [&](Index i) {
-      predictParticle<KC>(in, kernel, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K]);
+      predictParticle<KC>(
+          in, kernel, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K]);
     });
   });
 }
