@@ -86,7 +86,7 @@ add_library(mixsph_io STATIC src/io/ply_writer.cpp src/io/stats_writer.cpp src/i
                              src/io/atomic_file.cpp)
 target_link_libraries(mixsph_io PUBLIC mixsph_scene)
 
-add_library(mixsph_app STATIC app/run_command.cpp app/bench_command.cpp app/progress.cpp)
+add_library(mixsph_app STATIC app/run_command.cpp app/bench_command.cpp app/scene_commands.cpp app/progress.cpp)
 target_link_libraries(mixsph_app PUBLIC mixsph_io CLI11::CLI11)
 target_include_directories(mixsph_app PUBLIC ${PROJECT_SOURCE_DIR})
 
@@ -96,8 +96,28 @@ set_target_properties(mixsph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINAR
 
 if(MIXSPH_BUILD_TESTS)
   enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # A GoogleTest executable whose tests ctest runs with the given label (unit, physics, slow).
+  # One thread per test: ctest runs tests side by side, and OpenMP threads that outnumber the
+  # cores spin in each other's way. (Tests that compare thread counts ask for threads explicitly.)
+  function(mixsph_test name label)
+    add_executable(${name} ${ARGN})
+    target_link_libraries(${name} PRIVATE mixsph_app GTest::gtest_main)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    target_compile_definitions(${name} PRIVATE MIXSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               MIXSPH_BINARY="$<TARGET_FILE:mixsph>")
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
+  endfunction()
   add_subdirectory(tests)
 endif()
 if(MIXSPH_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# Optional parts, each described by its own fragment (sources, tests, links into the app).
+foreach(fragment render output_formats plot)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/${fragment}.cmake)
+    include(${PROJECT_SOURCE_DIR}/cmake/${fragment}.cmake)
+  endif()
+endforeach()

@@ -1,3 +1,4 @@
+#include <memory>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -90,6 +91,24 @@ int benchCommand(const BenchArgs& args) {
   }
   if (args.json) std::cout << (rows.size() == 1 ? rows[0] : rows).dump(2) << "\n";
   return 0;
+}
+
+}  // namespace mixsph
+
+namespace mixsph {
+
+Command addBenchCommand(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  auto* cmd = app.add_subcommand("bench", "Time the first steps of scenes, as the paper's Table 1");
+  cmd->add_option("scenes", args->scenes, "Scene files")->required();
+  cmd->add_option("--steps", args->steps, "Timed steps")->check(CLI::PositiveNumber);
+  cmd->add_option("--warmup", args->warmup, "Untimed steps first")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--from", args->from, "Simulate to this time (s) first, untimed (e.g. into a splash)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", args->threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--set", args->sets, "Override a scene value: path=value (repeatable)");
+  cmd->add_flag("--json", args->json, "Print JSON instead of a table row");
+  return {cmd, [args] { return benchCommand(*args); }};
 }
 
 }  // namespace mixsph

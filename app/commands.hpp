@@ -1,7 +1,10 @@
 #pragma once
-// The subcommands of the mixsph program. Each returns the process exit status:
+// The subcommands of the mixsph program. Each add...Command() defines its options on the
+// application and returns what runs it once parsed; the run returns the exit status:
 // 0 success, 2 bad input (nothing written), 3 the simulation blew up.
 
+#include <CLI/CLI.hpp>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,6 +13,11 @@ namespace mixsph {
 
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitBlowUp = 3;
+
+struct Command {
+  CLI::App* cli = nullptr;
+  std::function<int()> run;
+};
 
 struct RunArgs {
   std::string scene, out;
@@ -20,6 +28,7 @@ struct RunArgs {
   bool quiet = false;
 };
 int runCommand(const RunArgs& args);
+Command addRunCommand(CLI::App& app);
 
 struct BenchArgs {
   std::vector<std::string> scenes;
@@ -29,5 +38,9 @@ struct BenchArgs {
   bool json = false;
 };
 int benchCommand(const BenchArgs& args);
+Command addBenchCommand(CLI::App& app);
+
+Command addCheckCommand(CLI::App& app);
+Command addSceneReferenceCommand(CLI::App& app);
 
 }  // namespace mixsph

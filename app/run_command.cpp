@@ -1,3 +1,4 @@
+#include <memory>
 #include <cstdio>
 
 #include "app/commands.hpp"
@@ -33,6 +34,23 @@ int runCommand(const RunArgs& args) {
                  static_cast<unsigned long long>(result.steps), result.wallSeconds, result.meanMs.step,
                  static_cast<unsigned long long>(result.frames));
   return 0;
+}
+
+}  // namespace mixsph
+
+namespace mixsph {
+
+Command addRunCommand(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  auto* cmd = app.add_subcommand("run", "Simulate a scene, writing frames and statistics into a folder");
+  cmd->add_option("scene", args->scene, "Scene file (JSON)")->required();
+  cmd->add_option("--out,-o", args->out, "Output folder")->required();
+  cmd->add_option("--end-time", args->endTime, "Simulated time to reach (s), overriding time.end");
+  cmd->add_option("--steps", args->steps, "Number of steps, overriding the end time");
+  cmd->add_option("--threads", args->threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--set", args->sets, "Override a scene value: path=value (repeatable)");
+  cmd->add_flag("--quiet,-q", args->quiet, "No progress output");
+  return {cmd, [args] { return runCommand(*args); }};
 }
 
 }  // namespace mixsph
