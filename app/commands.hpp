@@ -25,7 +25,9 @@ struct RunArgs {
   std::optional<std::uint64_t> steps;
   int threads = 0;
   std::vector<std::string> sets;
+  std::vector<std::string> formats;  // --format: replaces the scene's output.formats when given
   bool quiet = false;
+  bool render = false;  // also render each frame to out/images, as `mixsph render` does
 };
 int runCommand(const RunArgs& args);
 Command addRunCommand(CLI::App& app);
@@ -42,5 +44,7 @@ Command addBenchCommand(CLI::App& app);
 
 Command addCheckCommand(CLI::App& app);
 Command addSceneReferenceCommand(CLI::App& app);
+Command addRenderCommand(CLI::App& app);
+Command addPlotCommand(CLI::App& app);
 
 }  // namespace mixsph

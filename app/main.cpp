@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
       addBenchCommand(app),
       addCheckCommand(app),
       addSceneReferenceCommand(app),
+      addRenderCommand(app),
+      addPlotCommand(app),
   };
 
   try {

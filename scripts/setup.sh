@@ -10,6 +10,9 @@ packages=(
   libgtest-dev libgmock-dev     # tests
   libbenchmark-dev              # bench/
   python3                       # small test helpers
+  gnuplot-nox                   # mixsph plot, experiments
+  libpng-dev                    # mixsph render
+  python3-vtk9                  # tests read .vtu frames back with VTK's reader
 )
 
 missing=()

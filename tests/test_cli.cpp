@@ -32,9 +32,11 @@ struct Outcome {
   std::string output;
 };
 
-// Runs the program with `args` in a fresh temporary folder, capturing its output.
+// Runs the program with `args`, capturing its output in a log named after the test (ctest
+// runs the tests of this file side by side).
 Outcome runProgram(const std::string& args) {
-  const std::string log = ::testing::TempDir() + "cli.log";
+  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string log = ::testing::TempDir() + "cli-" + test->test_suite_name() + "-" + test->name() + ".log";
   const int raw = std::system((mixsph::test::binary() + " " + args + " > " + log + " 2>&1").c_str());
   std::ifstream in(log);
   std::stringstream s;
@@ -43,7 +45,8 @@ Outcome runProgram(const std::string& args) {
 }
 
 std::string writeScene(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
+  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string path = ::testing::TempDir() + test->test_suite_name() + "-" + test->name() + "-" + name;
   std::ofstream(path) << text;
   return path;
 }

@@ -1,11 +1,14 @@
 #pragma once
-// The output folder of a run: scene.json (the resolved scene), stats.csv, frames/ and
-// summary.json. Created only once the scene has been fully validated and sampled.
+// The output folder of a run: scene.json (the resolved scene), stats.csv, frames/ (one file
+// per frame and format of output.formats: frame_NNNNN.ply, frame_NNNNN.vtu), frames.pvd (the
+// ParaView time series of the .vtu frames, when written) and summary.json. Created only once
+// the scene has been fully validated and sampled.
 
 #include <memory>
 #include <optional>
 #include <string>
 
+#include "io/pvd_writer.hpp"
 #include "io/stats_writer.hpp"
 #include "scene/scene.hpp"
 #include "scene/schema.hpp"
@@ -27,6 +30,7 @@ class RunOutput {
   std::string dir_;
   Scene scene_;
   std::unique_ptr<StatsWriter> stats_;
+  std::optional<PvdWriter> pvd_;  // with the vtu format
 };
 
 }  // namespace mixsph

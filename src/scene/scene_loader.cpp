@@ -108,9 +108,13 @@ void validateRelations(Scene& s) {
         inside(wall.min, wall.max, s.domain, tol), p,
         "the region " + boxText(wall.min, wall.max) + " lies outside the domain " + boxText(s.domain.lo, s.domain.hi));
   }
-  for (std::size_t f = 0; f < s.output.formats.size(); ++f)
-    check(s.output.formats[f] == "ply", schema::elementPath("output.formats", f),
-          "unknown format \"" + s.output.formats[f] + "\"; valid: ply");
+  for (std::size_t f = 0; f < s.output.formats.size(); ++f) {
+    const std::string& format = s.output.formats[f];
+    check(format == "ply" || format == "vtu", schema::elementPath("output.formats", f),
+          "unknown format \"" + format + "\"; valid: ply, vtu");
+    check(std::find(s.output.formats.begin(), s.output.formats.begin() + f, format) == s.output.formats.begin() + f,
+          schema::elementPath("output.formats", f), "\"" + format + "\" is listed twice");
+  }
 
   // Time step.
   check(!(s.time.step && s.time.cfl), "time", "give either `step` or `cfl`, not both");

@@ -140,7 +140,9 @@ Object<Scene> buildSceneSchema() {
       .integer("layers", &WallSpec::layers, {.doc = "Layers of boundary particles.", .min = 1, .max = 4});
 
   Object<OutputSpec> output("what a run writes");
-  output.strings("formats", &OutputSpec::formats, {.doc = "Frame formats: `ply`."});
+  output.strings("formats", &OutputSpec::formats,
+                 {.doc = "Frame formats: `ply` (binary PLY) and `vtu` (VTK XML, with `frames.pvd` listing the frames "
+                         "for ParaView); `mixsph run --format` overrides the list."});
 
   Object<Scene> scene("a mixsph scene");
   scene.text("name", &Scene::name, {.doc = "Name of the scene, recorded in the outputs.", .required = true})
