@@ -82,7 +82,7 @@ add_library(mixsph_scene STATIC src/scene/schema.cpp src/scene/scene_schema.cpp 
                                 src/scene/scene_builder.cpp)
 target_link_libraries(mixsph_scene PUBLIC mixsph_mixture nlohmann_json::nlohmann_json)
 
-add_library(mixsph_io STATIC src/io/gnuplot.cpp src/io/ply_writer.cpp src/io/stats_writer.cpp src/io/run_output.cpp src/io/simulation.cpp
+add_library(mixsph_io STATIC src/io/gnuplot.cpp src/io/ply_writer.cpp src/io/scene_bench.cpp src/io/stats_writer.cpp src/io/run_output.cpp src/io/simulation.cpp
                              src/io/atomic_file.cpp)
 target_link_libraries(mixsph_io PUBLIC mixsph_scene)
 
@@ -121,3 +121,11 @@ foreach(fragment render output_formats plot)
     include(${PROJECT_SOURCE_DIR}/cmake/${fragment}.cmake)
   endif()
 endforeach()
+
+# The experiments of docs/validation.md (`mixsph experiment`).
+add_library(mixsph_experiments STATIC src/experiments/experiments.cpp src/experiments/experiment_support.cpp
+                                      src/experiments/validation.cpp)
+target_link_libraries(mixsph_experiments PUBLIC mixsph_io mixsph_render)
+target_sources(mixsph_app PRIVATE app/experiment_command.cpp)
+target_compile_definitions(mixsph_app PRIVATE MIXSPH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+target_link_libraries(mixsph_app PUBLIC mixsph_experiments)

@@ -1,33 +1,14 @@
 #include <memory>
-#include <sys/resource.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
 
 #include "app/commands.hpp"
-#include "core/build_info.hpp"
-#include "io/simulation.hpp"
+#include "io/scene_bench.hpp"
 #include "scene/scene_loader.hpp"
 
 namespace mixsph {
-
-namespace {
-
-double peakRssBytes() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return double(usage.ru_maxrss) * 1024.0;  // Linux reports kilobytes
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
-}  // namespace
 
 int benchCommand(const BenchArgs& args) {
   // Validate every scene before running any.
@@ -39,53 +20,17 @@ int benchCommand(const BenchArgs& args) {
     std::printf("%-22s %9s %8s %7s %12s %10s %11s %12s %11s %13s %10s\n", "case", "N", "spacing", "dt_ms",
                 "neighbors_ms", "density_ms", "momentum_ms", "transport_ms", "ms_per_step", "sec_per_frame",
                 "bytes/ptcl");
+  const BenchSettings settings{args.steps, args.warmup, args.from, ExecutionPolicy{args.threads}};
   for (std::size_t s = 0; s < scenes.size(); ++s) {
-    const double rssBefore = peakRssBytes();
-    Simulation sim(scenes[s], args.scenes[s], ExecutionPolicy{args.threads});
-    MixtureSolver& solver = sim.solver();
-    while (solver.time() + 0.5 * solver.params().timeStep < args.from) solver.step();
-    for (int i = 0; i < args.warmup; ++i) solver.step();
-    std::vector<double> nb, de, mo, tr, st;
-    for (int i = 0; i < args.steps; ++i) {
-      solver.step();
-      const StageTimes& t = solver.lastStepTimes();
-      nb.push_back(t.neighbors);
-      de.push_back(t.density);
-      mo.push_back(t.momentum);
-      tr.push_back(t.transport);
-      st.push_back(t.step);
-    }
-    const double n = solver.particleCount();
-    const double msStep = median(st);
-    const double secPerFrame = msStep * double(stepsPerFrame(sim.scene())) / 1e3;
-    const double peak = peakRssBytes();
-    const double bytesPerParticle = (peak - rssBefore) / n;
-    schema::Json row = {{"case", sim.scene().name},
-                        {"N", solver.particleCount()},
-                        {"boundary_particles", solver.walls().particleCount()},
-                        {"spacing", solver.params().spacing},
-                        {"dt_ms", solver.params().timeStep * 1e3},
-                        {"neighbors_ms", median(nb)},
-                        {"density_ms", median(de)},
-                        {"momentum_ms", median(mo)},
-                        {"transport_ms", median(tr)},
-                        {"ms_per_step", msStep},
-                        {"sec_per_frame", secPerFrame},
-                        {"steps_per_frame", stepsPerFrame(sim.scene())},
-                        {"peak_rss_bytes_per_particle", bytesPerParticle},
-                        {"solver_bytes_per_particle", double(solver.allocatedBytes()) / n},
-                        {"threads", resolvedThreadCount(solver.policy())},
-                        {"steps", args.steps},
-                        {"from_time", args.from},
-                        {"warmup", args.warmup},
-                        {"precision", build::precision()},
-                        {"native_tuning", build::nativeTuning()}};
+    const schema::Json row = benchScene(scenes[s], args.scenes[s], settings);
     if (args.json) {
       rows.push_back(row);
     } else {
       std::printf("%-22s %9.0f %8.4g %7.3g %12.2f %10.2f %11.2f %12.2f %11.2f %13.2f %10.0f\n",
-                  sim.scene().name.c_str(), n, solver.params().spacing, solver.params().timeStep * 1e3, median(nb),
-                  median(de), median(mo), median(tr), msStep, secPerFrame, bytesPerParticle);
+                  row["case"].get<std::string>().c_str(), row["N"].get<double>(), row["spacing"].get<double>(),
+                  row["dt_ms"].get<double>(), row["neighbors_ms"].get<double>(), row["density_ms"].get<double>(),
+                  row["momentum_ms"].get<double>(), row["transport_ms"].get<double>(), row["ms_per_step"].get<double>(),
+                  row["sec_per_frame"].get<double>(), row["peak_rss_bytes_per_particle"].get<double>());
       std::fflush(stdout);
     }
   }

@@ -46,5 +46,6 @@ Command addCheckCommand(CLI::App& app);
 Command addSceneReferenceCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
 Command addPlotCommand(CLI::App& app);
+Command addExperimentCommand(CLI::App& app);
 
 }  // namespace mixsph

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
       addSceneReferenceCommand(app),
       addRenderCommand(app),
       addPlotCommand(app),
+      addExperimentCommand(app),
   };
 
   try {

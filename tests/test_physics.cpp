@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "experiments/validation.hpp"
 #include "io/simulation.hpp"
 #include "test_support.hpp"
 
@@ -117,15 +118,16 @@ TEST(Unmixing, TheSmallSceneSeparatesLightAboveHeavy) {
   Scene scene = test::sceneFile("scenes/unmixing_small.json", {"time.end=0.6"});
   Simulation sim(scene, "unmixing_small");
   const Extremes e = runAndWatch(sim);
-  const MixtureDiagnostics d = diagnose(sim.solver());
+  const Separation d = measureSeparation(sim.solver());
   // Light phase 0, heavy phase 1: centroids apart by several particle spacings ...
-  EXPECT_GT(d.centroid[0].y - d.centroid[1].y, 0.04);
-  // ... and most light volume in the upper half of the fluid.
+  EXPECT_GT(d.centroidGap, 0.04);
+  // ... nearly all light volume above the heavy centroid, and most of it in the upper half.
+  EXPECT_GT(d.lightAboveHeavy, 0.95);
   EXPECT_GT(volumeAbove(sim.solver(), 0, medianHeight(sim.solver())), 0.9);
   for (double err : e.maxVolumeError) EXPECT_LT(err, 1e-4);
 }
 
-TEST(DamBreak, LambdaCorrectionKeepsVolumeWhereNoCorrectionLosesIt) {
+TEST(DamBreak, VolumeErrorOrdersTheCorrectionsLambdaBelowOldBelowNone) {
   auto run = [](const std::string& mode) {
     Scene scene =
         test::sceneFile("scenes/transport_small.json", {"time.end=0.5", "model.transport.correction=" + mode});
@@ -140,9 +142,13 @@ TEST(DamBreak, LambdaCorrectionKeepsVolumeWhereNoCorrectionLosesIt) {
     return std::make_pair(*std::max_element(r.maxVolumeError.begin(), r.maxVolumeError.end()), minPredicted);
   };
   const auto [lambdaError, lambdaMin] = run("lambda");
+  const auto [oldError, oldMin] = run("old");
   const auto [noneError, noneMin] = run("none");
+  (void)oldMin;
   EXPECT_LT(lambdaError, 1e-4);
   EXPECT_GT(lambdaMin, -1e-4);  // the clamp after the correction removes next to nothing
+  EXPECT_GT(oldError, lambdaError);
+  EXPECT_GT(noneError, oldError);
   EXPECT_GT(noneError, 1e-3);
   EXPECT_GT(noneError, 100 * lambdaError);
   EXPECT_LT(noneMin, -1e-3);

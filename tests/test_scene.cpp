@@ -67,7 +67,8 @@ TEST(Scene, ErrorsNameTheJsonPath) {
   EXPECT_EQ(errorWith("particles.spacing=0"), "s.json: particles.spacing: must be > 0, got 0");
   EXPECT_EQ(errorWith("model.dragg=1"),
             "s.json: model.dragg: unknown field; valid here: type, pressure, boundary, speed_of_sound, stiffness, "
-            "viscosity, wall_viscosity, gravity, drag, diffusion, transport, separation, phase_threshold, epsilon");
+            "viscosity, wall_viscosity, gravity, drag, diffusion, transport, separation, equilibrium_response, "
+            "phase_threshold, epsilon");
   EXPECT_EQ(errorWith("model.drag.integration=\"fast\""),
             "s.json: model.drag.integration: unknown value \"fast\"; valid: `explicit` | `implicit`");
   EXPECT_EQ(errorWith("model.transport.correction=3"), "s.json: model.transport.correction: must be a string, got 3");

@@ -28,10 +28,14 @@ RunOutput::RunOutput(const std::string& dir, const Scene& scene) : dir_(dir), sc
     pvd_.emplace((fs::path(dir) / "frames.pvd").string());
 }
 
-std::string RunOutput::framePath(std::uint64_t frame, const std::string& extension) const {
+std::string frameFileName(std::uint64_t frame, const std::string& extension) {
   char name[64];
   std::snprintf(name, sizeof name, "frame_%05llu.%s", static_cast<unsigned long long>(frame), extension.c_str());
-  return (fs::path(dir_) / "frames" / name).string();
+  return name;
+}
+
+std::string RunOutput::framePath(std::uint64_t frame, const std::string& extension) const {
+  return (fs::path(dir_) / "frames" / frameFileName(frame, extension)).string();
 }
 
 void RunOutput::writeFrame(const MixtureSolver& solver, const FrameRecord& record) {

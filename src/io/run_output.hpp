@@ -15,6 +15,9 @@
 
 namespace mixsph {
 
+// frame_NNNNN.EXT, the name of frame `frame` in a run's frames/ folder.
+std::string frameFileName(std::uint64_t frame, const std::string& extension);
+
 class RunOutput {
  public:
   // Creates `dir` (and dir/frames), removing the outputs of an earlier run there, and

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 
 #include "core/error.hpp"
@@ -162,6 +163,7 @@ void MixtureSolver::updateVelocities() {
   in.u = s.get(fields_.u);
   in.rho = s.get(fields_.rho);
   in.separation = Real(params_.separation);
+  in.response = Real(params_.equilibriumResponse);
   in.threshold = Real(params_.phaseThreshold);
   // The forces have been gathered, so u can take u^{n+1} in place.
   const PhaseVelocityOutputs out{store_.get(fields_.uk), store_.get(fields_.u), store_.get(fields_.drift)};
@@ -257,6 +259,17 @@ void MixtureSolver::checkHealth() const {
     msg << " or a non-finite phase state";
   msg << "; try a smaller time step (time.step or time.cfl)";
   throw BlowUpError(msg.str());
+}
+
+void MixtureSolver::changeParams(const SolverParams& params) {
+  if (params.spacing != params_.spacing || params.supportFactor != params_.supportFactor ||
+      params.domain.lo.x != params_.domain.lo.x || params.domain.hi.x != params_.domain.hi.x)
+    throw std::invalid_argument("changeParams: spacing, support and domain are fixed for a run");
+  const double t = time();
+  params_ = params;
+  transport_ = PhaseTransport(params_.transport);
+  // Keep the simulated time continuous across a change of time step.
+  steps_ = std::uint64_t(std::llround(t / params_.timeStep));
 }
 
 std::size_t MixtureSolver::allocatedBytes() const {

@@ -86,6 +86,10 @@ class MixtureSolver {
 
   // Mutable access for scene set-up and tests (e.g. imposing a velocity).
   FieldStore& mutableStore() { return store_; }
+  // Changes the parameters that may change during a run (drag, viscosities, diffusion,
+  // transport, model, gravity, time step; not the spacing, kernel or domain), e.g. to let a
+  // scene settle before an experiment starts. Throws std::invalid_argument otherwise.
+  void changeParams(const SolverParams& params);
 
  private:
   void sortAndFindNeighbors();       // step 1

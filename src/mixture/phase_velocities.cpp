@@ -1,5 +1,6 @@
 #include "mixture/phase_velocities.hpp"
 
+#include <algorithm>
 #include <array>
 
 #include "particles/phase_table.hpp"
@@ -72,16 +73,21 @@ namespace mixsph {
 void updateEquilibriumVelocities(const ExecutionPolicy& policy, const PhaseVelocityInputs& in,
                                  const PhaseVelocityOutputs& out) {
   const Index K = in.phases;
+  const Real follow = in.response > 0 ? std::min(Real(1), in.dt / in.response) : Real(1);
   forEachParticle(policy, Index(in.rhoM.size()), [&](Index i) {
     const Real* alpha = &in.alpha[std::size_t(i) * K];
+    Vec3* uk = &out.uk[std::size_t(i) * K];
     const Vec3 a = in.f[i] / in.rho[i] + in.gravity;
-    const Vec3 u = in.u[i] + a * in.dt;
+    const Vec3 uOld = in.u[i];
+    const Vec3 u = uOld + a * in.dt;
     const Vec3 gMinusA = in.gravity - a;
     const Real rhoM = in.rhoM[i];
     out.u[i] = u;
     for (Index k = 0; k < K; ++k) {
-      const Vec3 u_mk = alpha[k] < in.threshold ? Vec3{} : gMinusA * (in.separation * (in.rhoK[k] - rhoM) / rhoM);
-      out.uk[std::size_t(i) * K + k] = u + u_mk;
+      const Vec3 target = alpha[k] < in.threshold ? Vec3{} : gMinusA * (in.separation * (in.rhoK[k] - rhoM) / rhoM);
+      const Vec3 previous = uk[k] - uOld;
+      const Vec3 u_mk = previous + (target - previous) * follow;
+      uk[k] = u + u_mk;
       if (k + 1 < K) out.drift[std::size_t(i) * (K - 1) + k] = u_mk * alpha[k];
     }
   });

@@ -24,6 +24,7 @@ struct PhaseVelocityInputs {
   std::span<const Vec3> u;    // u^n, mixture velocity (may alias PhaseVelocityOutputs::u)
   std::span<const Real> rho;  // rho_i, so that F / m_i = f_i / rho_i
   Real separation = 0;        // C_m
+  Real response = 0;          // time over which the drift follows its equilibrium value (s)
   Real threshold = 0;         // phases below it have no drift
 };
 
@@ -41,7 +42,11 @@ void updatePhaseVelocities(const ExecutionPolicy& policy, DragIntegration integr
 // mixture moves as one fluid, u^{n+1} = u^n + dt (F_i / m_i + g), and the drift is the local
 // equilibrium one, u_mk = C_m (rho_k - rho_m) / rho_m (g - a), with a = F_i / m_i + g the
 // mixture acceleration of this step (zero drift for phases below the threshold). Phase
-// velocities are reported as u^{n+1} + u_mk.
+// velocities are stored as u^{n+1} + u_mk. With a response time tau > 0 the drift follows
+// that value with a first-order lag, u_mk += min(1, dt / tau) (u_mk,eq - u_mk), u_mk read
+// back from the stored phase velocities: the acceleration of weakly compressible SPH is
+// noisy (tens of g from step to step at a wall), and a drift proportional to it at once
+// feeds back through the mixture density into the pressure and blows up.
 void updateEquilibriumVelocities(const ExecutionPolicy& policy, const PhaseVelocityInputs& in,
                                  const PhaseVelocityOutputs& out);
 

@@ -55,6 +55,7 @@ struct SolverParams {
   PressureSolver pressure = PressureSolver::Wcsph;
   BoundaryMethod boundary = BoundaryMethod::Akinci;
   double separation = 0.05;  // C_m of the equilibrium model (s)
+  double equilibriumResponse = 0.02;  // time over which its drift follows the acceleration (s); 0: at once
   DragParams drag;
   double diffusion = 0.0;  // C_d (m^2/s)
   TransportParams transport;

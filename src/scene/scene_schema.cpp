@@ -81,6 +81,12 @@ Object<Scene> buildSceneSchema() {
       .object("transport", &SolverParams::transport, transport, {.doc = "Phase transport correction."})
       .number("separation", &SolverParams::separation,
               {.unit = "s", .doc = "C_m of the equilibrium model's drift (0.05 in the paper's comparison).", .min = 0})
+      .number("equilibrium_response", &SolverParams::equilibriumResponse,
+              {.unit = "s",
+               .doc = "Time over which the equilibrium model's drift follows the mixture acceleration (first-order "
+                      "lag); 0 follows it at once, which the pressure noise of weakly compressible SPH makes unstable "
+                      "at C_m = 0.05 (docs/validation.md).",
+               .min = 0})
       .number("phase_threshold", &SolverParams::phaseThreshold,
               {.unit = "",
                .doc = "A phase whose fraction is below this carries the mixture velocity (no drift).",

@@ -1,0 +1,44 @@
+#pragma once
+// What the experiments share: scenes from JSON text, tables written as CSV, and the text of
+// their reports.
+
+#include <string>
+#include <vector>
+
+#include "io/gnuplot.hpp"
+#include "mixture/mixture_solver.hpp"
+#include "scene/scene.hpp"
+#include "scene/schema.hpp"
+
+namespace mixsph {
+
+// A scene from JSON text with overrides ("path=value"), validated.
+Scene experimentScene(const std::string& json, const std::vector<std::string>& overrides, const std::string& name);
+
+// A table of numbers with named columns, written as CSV.
+struct Table {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  void add(std::vector<double> row) { rows.push_back(std::move(row)); }
+  void write(const std::string& path) const;
+};
+
+// Measures over particles: mean over those selected of f(i).
+template <class Select, class F>
+double meanOver(Index n, Select&& select, F&& f) {
+  double sum = 0;
+  Index count = 0;
+  for (Index i = 0; i < n; ++i)
+    if (select(i)) {
+      sum += f(i);
+      ++count;
+    }
+  return count ? sum / count : 0.0;
+}
+
+// Writes text to a file (atomically), creating its folder.
+void writeText(const std::string& path, const std::string& text);
+
+std::string formatNumber(double v, int digits = 4);
+
+}  // namespace mixsph

@@ -1,0 +1,71 @@
+#include "io/scene_bench.hpp"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "core/build_info.hpp"
+#include "io/simulation.hpp"
+#include "scene/scene_loader.hpp"
+
+namespace mixsph {
+
+namespace {
+
+double peakRssBytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_maxrss) * 1024.0;  // Linux reports kilobytes
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+}  // namespace
+
+schema::Json benchScene(const Scene& scene, const std::string& source, const BenchSettings& settings) {
+  const double rssBefore = peakRssBytes();
+  Simulation sim(scene, source, settings.policy);
+  MixtureSolver& solver = sim.solver();
+  while (solver.time() + 0.5 * solver.params().timeStep < settings.from) solver.step();
+  for (int i = 0; i < settings.warmup; ++i) solver.step();
+  std::vector<double> nb, de, mo, tr, st;
+  for (int i = 0; i < settings.steps; ++i) {
+    solver.step();
+    const StageTimes& t = solver.lastStepTimes();
+    nb.push_back(t.neighbors);
+    de.push_back(t.density);
+    mo.push_back(t.momentum);
+    tr.push_back(t.transport);
+    st.push_back(t.step);
+  }
+  const double n = solver.particleCount();
+  const double msStep = median(st);
+  return {{"case", sim.scene().name},
+          {"N", solver.particleCount()},
+          {"boundary_particles", solver.walls().particleCount()},
+          {"spacing", solver.params().spacing},
+          {"dt_ms", solver.params().timeStep * 1e3},
+          {"neighbors_ms", median(nb)},
+          {"density_ms", median(de)},
+          {"momentum_ms", median(mo)},
+          {"transport_ms", median(tr)},
+          {"ms_per_step", msStep},
+          {"sec_per_frame", msStep * double(stepsPerFrame(sim.scene())) / 1e3},
+          {"steps_per_frame", stepsPerFrame(sim.scene())},
+          {"peak_rss_bytes_per_particle", (peakRssBytes() - rssBefore) / n},
+          {"solver_bytes_per_particle", double(solver.allocatedBytes()) / n},
+          {"threads", resolvedThreadCount(solver.policy())},
+          {"steps", settings.steps},
+          {"from_time", settings.from},
+          {"warmup", settings.warmup},
+          {"precision", build::precision()},
+          {"native_tuning", build::nativeTuning()}};
+}
+
+}  // namespace mixsph
