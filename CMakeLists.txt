@@ -115,17 +115,9 @@ if(MIXSPH_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# Optional parts, each described by its own fragment (sources, tests, links into the app).
-foreach(fragment render output_formats plot)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/${fragment}.cmake)
-    include(${PROJECT_SOURCE_DIR}/cmake/${fragment}.cmake)
-  endif()
-endforeach()
-
-# The experiments of docs/validation.md (`mixsph experiment`).
-add_library(mixsph_experiments STATIC src/experiments/experiments.cpp src/experiments/experiment_support.cpp
-                                      src/experiments/validation.cpp)
-target_link_libraries(mixsph_experiments PUBLIC mixsph_io mixsph_render)
-target_sources(mixsph_app PRIVATE app/experiment_command.cpp)
-target_compile_definitions(mixsph_app PRIVATE MIXSPH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
-target_link_libraries(mixsph_app PUBLIC mixsph_experiments)
+# Beyond the solver, each part in its own file (sources, tests, links into the app): frame
+# formats, the preview renderer, plots and the experiments.
+include(cmake/output_formats.cmake)
+include(cmake/render.cmake)
+include(cmake/plot.cmake)
+include(cmake/experiments.cmake)

@@ -14,13 +14,15 @@ namespace {
 struct ExperimentArgs {
   std::string name, out, scenes = MIXSPH_SCENES_DIR;
   bool quick = false, quiet = false;
+  std::optional<double> endTime;
   int threads = 0;
 };
 
 int experimentCommand(const ExperimentArgs& args) {
   for (const Experiment& e : experiments()) {
     if (e.name != args.name) continue;
-    ExperimentOptions options{args.out, args.scenes, args.quick, ExecutionPolicy{args.threads}, !args.quiet};
+    ExperimentOptions options{args.out,   args.scenes, args.quick, args.endTime, ExecutionPolicy{args.threads},
+                              !args.quiet};
     e.run(options);
     if (!args.quiet)
       std::fprintf(stderr, "mixsph experiment: %s done, report in %s/report.md\n", e.name.c_str(), args.out.c_str());
@@ -41,6 +43,8 @@ Command addExperimentCommand(CLI::App& app) {
   cmd->add_option("name", args->name, help)->required();
   cmd->add_option("--out,-o", args->out, "Output folder (CSV, PNG plots, report.md)")->required();
   cmd->add_flag("--quick", args->quick, "Reduced sizes (the tests' settings): minutes instead of tens of them");
+  cmd->add_option("--end-time", args->endTime, "Simulated time of the scene runs (correction, unmixing)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--scenes", args->scenes, "Folder of the shipped scenes")->capture_default_str();
   cmd->add_option("--threads", args->threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet,-q", args->quiet, "No progress lines");

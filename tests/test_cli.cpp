@@ -27,22 +27,8 @@ const char* kTiny = R"({
   "walls": [ {"type": "tank", "min": [0, 0, 0], "max": [0.1, 0.15, 0.1], "open": []} ]
 })";
 
-struct Outcome {
-  int status;
-  std::string output;
-};
-
-// Runs the program with `args`, capturing its output in a log named after the test (ctest
-// runs the tests of this file side by side).
-Outcome runProgram(const std::string& args) {
-  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::string log = ::testing::TempDir() + "cli-" + test->test_suite_name() + "-" + test->name() + ".log";
-  const int raw = std::system((mixsph::test::binary() + " " + args + " > " + log + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream s;
-  s << in.rdbuf();
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, s.str()};
-}
+using mixsph::test::Outcome;
+using mixsph::test::runProgram;
 
 std::string writeScene(const std::string& name, const std::string& text) {
   const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();

@@ -127,6 +127,25 @@ TEST(Unmixing, TheSmallSceneSeparatesLightAboveHeavy) {
   for (double err : e.maxVolumeError) EXPECT_LT(err, 1e-4);
 }
 
+TEST(Unmixing, TheDynamicModelSeparatesSoonerThanTheEquilibriumModel) {
+  // The time at which 95 % of the light phase's volume lies above the heavy phase's centroid,
+  // sampled every 20 steps (4.4 ms): the paper's Fig. 9 comparison (C_m = 0.05), reduced.
+  auto separationTime = [](const std::string& model) {
+    Simulation sim(test::sceneFile("scenes/unmixing_small.json", {"model.type=" + model}), "unmixing_small");
+    MixtureSolver& s = sim.solver();
+    for (int step = 1; s.time() < 0.6; ++step) {
+      s.step();
+      if (step % 20 == 0 && measureSeparation(s).lightAboveHeavy >= 0.95) return s.time();
+    }
+    return 1e9;
+  };
+  const double dynamic = separationTime("dynamic"), equilibrium = separationTime("equilibrium");
+  RecordProperty("dynamic_s", std::to_string(dynamic));
+  RecordProperty("equilibrium_s", std::to_string(equilibrium));
+  EXPECT_LT(dynamic, 0.4);
+  EXPECT_LT(dynamic, equilibrium - 0.01) << "dynamic " << dynamic << " s, equilibrium " << equilibrium << " s";
+}
+
 TEST(DamBreak, VolumeErrorOrdersTheCorrectionsLambdaBelowOldBelowNone) {
   auto run = [](const std::string& mode) {
     Scene scene =

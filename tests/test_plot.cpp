@@ -36,29 +36,11 @@ const char* kTiny = R"({
 
 const char* kPlots[] = {"volume_error.png", "density_error.png", "step_time.png"};
 
-struct Outcome {
-  int status;
-  std::string output;
-};
+using mixsph::test::Outcome;
+using mixsph::test::runProgram;
 
-// A path in the running test's own temporary folder (made if missing): ctest runs tests side
-// by side.
 std::string ownPath(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) /
-                       ("plot-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-  fs::create_directories(dir);
-  return (dir / name).string();
-}
-
-// Runs the program with `args`, capturing its output; `environment` ("NAME=value") is set for it.
-Outcome runProgram(const std::string& args, const std::string& environment = "") {
-  const std::string log = ownPath("program.log");
-  const int raw =
-      std::system((environment + " " + mixsph::test::binary() + " " + args + " > '" + log + "' 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream s;
-  s << in.rdbuf();
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, s.str()};
+  return mixsph::test::testPath(name);
 }
 
 // The test's folder `name`, not there yet.

@@ -225,22 +225,8 @@ const char* kTinyScene = R"({
   "walls": [ {"type": "tank", "min": [0, 0, 0], "max": [0.1, 0.15, 0.1]} ]
 })";
 
-struct Outcome {
-  int status;
-  std::string output;
-};
-
-// Runs the program with `args`, after `env` (e.g. "env PATH=..."), capturing its output.
-// ctest runs tests side by side, so each test has its own files, named after it.
-Outcome runProgram(const std::string& args, const std::string& env = "") {
-  const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const std::string log = ::testing::TempDir() + name + ".log";
-  const int raw = std::system((env + " " + test::binary() + " " + args + " > " + log + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream s;
-  s << in.rdbuf();
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, s.str()};
-}
+using test::Outcome;
+using test::runProgram;
 
 // A fresh folder named after the test, with `leaf` appended.
 std::string testDir(const std::string& leaf) {

@@ -1,8 +1,15 @@
 #pragma once
 // Helpers shared by the tests: scenes from JSON text, solvers of a few hand-placed particles,
-// whole-run measures.
+// whole-run measures, the program run as a user runs it.
 
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -45,6 +52,34 @@ inline std::unique_ptr<MixtureSolver> freeParticles(SolverParams p, const std::v
 // sum_k alpha_k rho_k u_k over all particles, per unit rest volume.
 inline Vec3d phaseMomentum(const MixtureSolver& s) {
   return diagnose(s).momentum;
+}
+
+// A path `name` in the running test's own temporary folder (made if missing): ctest runs the
+// tests side by side, so no two tests share a file.
+inline std::string testPath(const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string folder = std::string(info->test_suite_name()) + "." + info->name();
+  for (char& c : folder)
+    if (c == '/') c = '_';  // parameterised tests are named Suite/Test/0
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "mixsph-tests" / folder;
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+struct Outcome {
+  int status;          // exit status, -1 if it did not exit
+  std::string output;  // stdout and stderr
+};
+
+// Runs the program with `args` (a shell command line's arguments), after `prefix` (e.g.
+// "env PATH=/nowhere"), capturing its output in the test's own log.
+inline Outcome runProgram(const std::string& args, const std::string& prefix = "") {
+  const std::string log = testPath("program.log");
+  const int raw = std::system((prefix + " " + binary() + " " + args + " > '" + log + "' 2>&1").c_str());
+  std::ifstream in(log);
+  std::stringstream s;
+  s << in.rdbuf();
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, s.str()};
 }
 
 }  // namespace mixsph::test

@@ -48,22 +48,8 @@ std::string freshDir(const std::string& name) {
   return dir.string();
 }
 
-struct Outcome {
-  int status;
-  std::string output;
-};
-
-// Runs the mixsph program with `args`, capturing its output.
-Outcome runProgram(const std::string& args) {
-  // One log per test: ctest runs tests side by side.
-  const std::string log =
-      ::testing::TempDir() + "vtu-" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".log";
-  const int raw = std::system((test::binary() + " " + args + " > '" + log + "' 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream s;
-  s << in.rdbuf();
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, s.str()};
-}
+using test::Outcome;
+using test::runProgram;
 
 std::string writeScene(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + name;

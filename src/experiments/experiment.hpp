@@ -5,6 +5,7 @@
 // the tests assert the same numbers at reduced sizes.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,11 +14,12 @@
 namespace mixsph {
 
 struct ExperimentOptions {
-  std::string out;         // output folder
-  std::string scenes;      // folder of the shipped scenes (scenes/ of the source tree)
-  bool quick = false;      // reduced sizes (the tests' settings), minutes instead of tens of them
-  ExecutionPolicy policy;  // threads
-  bool verbose = true;     // progress lines on stderr
+  std::string out;                // output folder
+  std::string scenes;             // folder of the shipped scenes (scenes/ of the source tree)
+  bool quick = false;             // reduced sizes (the tests' settings), minutes instead of tens of them
+  std::optional<double> endTime;  // simulated time of the scene runs (correction, unmixing), if not the default
+  ExecutionPolicy policy;         // threads
+  bool verbose = true;            // progress lines on stderr
 };
 
 struct Experiment {

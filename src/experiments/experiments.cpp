@@ -79,10 +79,12 @@ void correctionExperiment(const ExperimentOptions& o) {
   std::vector<std::vector<std::string>> rows;
   std::vector<RunResult> results;
   std::vector<double> minAlpha;
+  double endTime = 0;
   for (const std::string& mode : modes) {
     std::vector<std::string> set{"model.transport.correction=" + mode, "output.formats=[]"};
-    if (o.quick) set.push_back("time.end=0.5");
+    if (o.endTime || o.quick) set.push_back("time.end=" + std::to_string(o.endTime.value_or(0.5)));
     const Scene scene = loadScene(file, set);
+    endTime = scene.time.end;
     say(o, "correction: " + scene.name + " with `" + mode + "`");
     double lowest = 1;
     results.push_back(runInto(scene, file, path(o, mode), o, [&](const MixtureSolver&, const FrameRecord& f) {
@@ -122,7 +124,7 @@ void correctionExperiment(const ExperimentOptions& o) {
   summary.write(path(o, "summary.csv"));
   std::ostringstream md;
   md << "# correction: volume error of the transport dam break\n\n"
-     << "Scene `" << file << "`" << (o.quick ? " to 0.5 s" : "") << ", " << results[0].steps << " steps, "
+     << "Scene `" << file << "` to " << endTime << " s, " << results[0].steps << " steps, "
      << resolvedThreadCount(o.policy) << " threads. Largest relative volume error of any phase over the run, the "
      << "smallest fraction before the clamp, and the mean stage times per step (ms):\n\n"
      << markdownTable({"mode", "max volume error", "min alpha", "transport ms", "step ms", "paper (GTX 1080)"}, rows)
@@ -147,7 +149,7 @@ void unmixingExperiment(const ExperimentOptions& o) {
   std::uint64_t lastFrame[2] = {0, 0};
   for (std::size_t m = 0; m < 2; ++m) {
     std::vector<std::string> set{"model.type=" + models[m], "model.separation=0.05", "output.formats=[]"};
-    if (o.quick) set.push_back("time.end=1.0");
+    if (o.endTime || o.quick) set.push_back("time.end=" + std::to_string(o.endTime.value_or(1.0)));
     const Scene scene = loadScene(file, set);
     say(o, "unmixing: " + scene.name + ", " + models[m] + " model");
     const std::string dir = path(o, models[m]);
@@ -194,7 +196,7 @@ void unmixingExperiment(const ExperimentOptions& o) {
   const Separation d = series[0].back(), e = series[1].back();
   std::ostringstream md;
   md << "# unmixing: dynamic against equilibrium mixture model\n\n"
-     << "Scene `" << file << "`" << (o.quick ? " to 1 s" : "") << "; dynamic: k_d = 10, C_d = 0.001; equilibrium: "
+     << "Scene `" << file << "` to " << times.back() << " s; dynamic: k_d = 10, C_d = 0.001; equilibrium: "
      << "C_m = 0.05 (the paper's comparison, Fig. 9).\n\n"
      << markdownTable({"model", "light volume above heavy centroid", "centroid gap (m)", "ms/step"},
                       {{"dynamic", formatNumber(d.lightAboveHeavy, 3), formatNumber(d.centroidGap, 3),

@@ -1,0 +1,14 @@
+# The experiments of docs/validation.md (`mixsph experiment`): the paper's comparisons and the
+# analytic checks, each leaving CSV, PNG plots (gnuplot) and a report.
+add_library(mixsph_experiments STATIC ${PROJECT_SOURCE_DIR}/src/experiments/experiments.cpp
+                                      ${PROJECT_SOURCE_DIR}/src/experiments/experiment_support.cpp
+                                      ${PROJECT_SOURCE_DIR}/src/experiments/validation.cpp)
+target_link_libraries(mixsph_experiments PUBLIC mixsph_io mixsph_render)
+
+target_sources(mixsph_app PRIVATE ${PROJECT_SOURCE_DIR}/app/experiment_command.cpp)
+target_compile_definitions(mixsph_app PRIVATE MIXSPH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+target_link_libraries(mixsph_app PUBLIC mixsph_experiments)
+
+if(MIXSPH_BUILD_TESTS)
+  mixsph_test(test_validation physics ${PROJECT_SOURCE_DIR}/tests/test_validation.cpp)
+endif()
