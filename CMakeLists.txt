@@ -82,7 +82,7 @@ add_library(mixsph_scene STATIC src/scene/schema.cpp src/scene/scene_schema.cpp 
                                 src/scene/scene_builder.cpp)
 target_link_libraries(mixsph_scene PUBLIC mixsph_mixture nlohmann_json::nlohmann_json)
 
-add_library(mixsph_io STATIC src/io/gnuplot.cpp src/io/ply_writer.cpp src/io/scene_bench.cpp src/io/stats_writer.cpp src/io/run_output.cpp src/io/simulation.cpp
+add_library(mixsph_io STATIC src/io/gnuplot.cpp src/io/id_order.cpp src/io/ply_writer.cpp src/io/scene_bench.cpp src/io/stats_writer.cpp src/io/run_output.cpp src/io/simulation.cpp
                              src/io/atomic_file.cpp)
 target_link_libraries(mixsph_io PUBLIC mixsph_scene)
 

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 
 #include "experiments/validation.hpp"
@@ -10,8 +11,10 @@
 using namespace mixsph;
 
 namespace {
-std::string integrationName(const ::testing::TestParamInfo<DragIntegration>& p) {
-  return p.param == DragIntegration::Explicit ? "Explicit" : "Implicit";
+std::string paramName(const ::testing::TestParamInfo<DragIntegration>& p) {
+  std::string name = integrationName(p.param);
+  name[0] = char(std::toupper(name[0]));
+  return name;
 }
 }  // namespace
 
@@ -26,7 +29,7 @@ TEST_P(TerminalDriftTest, EachOfThreePhasesDriftsAtTheAnalyticVelocity) {
   }
 }
 INSTANTIATE_TEST_SUITE_P(Drag, TerminalDriftTest,
-                         ::testing::Values(DragIntegration::Explicit, DragIntegration::Implicit), integrationName);
+                         ::testing::Values(DragIntegration::Explicit, DragIntegration::Implicit), paramName);
 
 TEST(TerminalDrift, TheEquilibriumModelAtSeparationOneOverKdDriftsAsTheDynamicOne) {
   // C_m = 1 / k_d = 0.005 s: the equilibrium drift of a column at rest is the dynamic model's
@@ -45,7 +48,7 @@ TEST_P(DragRelaxationTest, SlipDecaysAtTheAnalyticRateAndMomentumIsKept) {
   EXPECT_LT(r.maxMomentumError, 2e-6);
 }
 INSTANTIATE_TEST_SUITE_P(Drag, DragRelaxationTest,
-                         ::testing::Values(DragIntegration::Explicit, DragIntegration::Implicit), integrationName);
+                         ::testing::Values(DragIntegration::Explicit, DragIntegration::Implicit), paramName);
 
 TEST(Hydrostatic, OneLayerPressureFollowsTheWeightAndFractionsStay) {
   const Hydrostatic r = measureHydrostatic(false, true);

@@ -26,6 +26,7 @@ struct Vec3T {
   constexpr Vec3T(T x_, T y_, T z_) : x(x_), y(y_), z(z_) {}
   template <class U>
   constexpr explicit Vec3T(const Vec3T<U>& o) : x(T(o.x)), y(T(o.y)), z(T(o.z)) {}
+  constexpr bool operator==(const Vec3T&) const = default;
 
   constexpr T& operator[](int d) { return d == 0 ? x : (d == 1 ? y : z); }
   constexpr T operator[](int d) const { return d == 0 ? x : (d == 1 ? y : z); }

@@ -93,8 +93,7 @@ void correctionExperiment(const ExperimentOptions& o) {
     minAlpha.push_back(lowest);
   }
   // One plot of |volume error| of every phase and mode; one of min alpha (before the clamp).
-  const StatsTable first = StatsTable::read(path(o, modes[0] + "/stats.csv"));
-  const std::size_t phases = first.phaseCount();
+  const std::size_t phases = results[0].maxVolumeError.size();
   Plot volume{
       "Relative volume error per phase (transport dam break)", "time (s)", "|volume_k / volume_k(0) - 1|", true, {}};
   Plot alpha{"Smallest phase fraction before the clamp", "time (s)", "min alpha_k", false, {}};
@@ -216,7 +215,7 @@ void terminalDriftExperiment(const ExperimentOptions& o) {
   std::vector<std::vector<std::string>> rows;
   Plot plot{"Mean drift in the middle of the column", "time after release (s)", "u_{mk}, vertical (m/s)", false, {}};
   for (DragIntegration integration : {DragIntegration::Explicit, DragIntegration::Implicit}) {
-    const std::string name = integration == DragIntegration::Explicit ? "explicit" : "implicit";
+    const std::string name = integrationName(integration);
     say(o, "terminal drift, " + name + " drag");
     const TerminalDrift r = measureTerminalDrift(integration, o.quick, o.policy);
     const std::string csv = path(o, "drift_" + name + ".csv");
@@ -248,7 +247,7 @@ void dragRelaxationExperiment(const ExperimentOptions& o) {
   std::vector<std::vector<std::string>> rows;
   Plot slip{"Slip u_1 - u_2 of a free cube without gravity", "time (s)", "slip (m/s)", true, {}};
   for (DragIntegration integration : {DragIntegration::Explicit, DragIntegration::Implicit}) {
-    const std::string name = integration == DragIntegration::Explicit ? "explicit" : "implicit";
+    const std::string name = integrationName(integration);
     say(o, "drag relaxation, " + name + " drag");
     const DragRelaxation r = measureDragRelaxation(integration, o.quick, o.policy);
     const std::string csv = path(o, "slip_" + name + ".csv");

@@ -10,8 +10,6 @@ namespace mixsph {
 
 namespace {
 
-const char* kIntegration[] = {"explicit", "implicit"};
-
 // A closed box; a column of fluid at rest in it. The viscosity is higher than the shipped
 // scenes' (0.2 instead of 0.02): it damps the sloshing modes of a narrow column, which
 // otherwise take seconds to die out, and does not enter the drift or the hydrostatic
@@ -37,8 +35,8 @@ const std::vector<std::string> kQuickColumn{"particles.spacing=0.01", "time.step
 // outside acts on its momentum. The drag is strong enough (relaxation time 4.4 ms) for the
 // slip to be gone before a uniform slip's own instability grows: with one shared pressure,
 // two interpenetrating phases in relative motion are unstable at short wavelengths (the
-// two-fluid model's known ill-posedness) and only the drag holds them together; at k_d = 10
-// such a cube erupts after about 0.05 s.
+// two-fluid model's known ill-posedness) and only the drag holds them together; at k_d = 10 a
+// closed box filled with such a mixture blew up after 0.045 s.
 const char* kFreeCube = R"({
   "name": "slip",
   "phases": [ {"name": "light", "density": 500}, {"name": "heavy", "density": 1000} ],
@@ -76,9 +74,13 @@ auto heightBetween(const MixtureSolver& s, double lo, double hi) {
 
 }  // namespace
 
+const char* integrationName(DragIntegration integration) {
+  return integration == DragIntegration::Explicit ? "explicit" : "implicit";
+}
+
 TerminalDrift measureTerminalDrift(DragIntegration integration, bool quick, ExecutionPolicy policy,
                                    MixtureModel model) {
-  std::vector<std::string> set{std::string("model.drag.integration=") + kIntegration[int(integration)]};
+  std::vector<std::string> set{std::string("model.drag.integration=") + integrationName(integration)};
   if (model == MixtureModel::Equilibrium) set.insert(set.end(), {"model.type=equilibrium", "model.separation=0.005"});
   if (quick) set.insert(set.end(), kQuickColumn.begin(), kQuickColumn.end());
   Simulation sim(experimentScene(kColumn, set, "terminal-drift"), "terminal-drift", policy);
@@ -142,7 +144,7 @@ TerminalDrift measureTerminalDrift(DragIntegration integration, bool quick, Exec
 }
 
 DragRelaxation measureDragRelaxation(DragIntegration integration, bool quick, ExecutionPolicy policy) {
-  std::vector<std::string> set{std::string("model.drag.integration=") + kIntegration[int(integration)]};
+  std::vector<std::string> set{std::string("model.drag.integration=") + integrationName(integration)};
   if (quick) set.push_back("particles.spacing=0.01");
   Simulation sim(experimentScene(kFreeCube, set, "drag-relaxation"), "drag-relaxation", policy);
   MixtureSolver& s = sim.solver();
@@ -219,17 +221,15 @@ Hydrostatic measureHydrostatic(bool twoLayers, bool quick, ExecutionPolicy polic
     return y >= interface ? rhoTop * g * (surface - y)
                           : rhoTop * g * (surface - interface) + rhoBottom * g * (interface - y);
   };
-  // Fractions by particle id: the solver reorders the particles along its space-filling curve.
+  // Fractions at the start, by particle id: the solver reorders the particles every step.
   const Index K = s.phases().count();
-  auto byId = [&] {
+  std::vector<Real> alpha0(std::size_t(n) * K);
+  {
     const auto alpha = s.store().get(s.fields().alpha);
     const auto id = s.store().get(s.fields().id);
-    std::vector<Real> a(alpha.size());
     for (Index i = 0; i < n; ++i)
-      for (Index k = 0; k < K; ++k) a[std::size_t(id[i]) * K + k] = alpha[std::size_t(i) * K + k];
-    return a;
-  };
-  const std::vector<Real> alpha0 = byId();
+      for (Index k = 0; k < K; ++k) alpha0[std::size_t(id[i]) * K + k] = alpha[std::size_t(i) * K + k];
+  }
 
   // Time-averaged pressure in layers one support radius thick (two layers of particles: on a
   // lattice, alternate layers of particles settle at alternately higher and lower pressure),
@@ -242,9 +242,12 @@ Hydrostatic measureHydrostatic(bool twoLayers, bool quick, ExecutionPolicy polic
   Hydrostatic r;
   while (s.time() < duration) {
     s.step();
-    const std::vector<Real> alpha = byId();
-    for (std::size_t j = 0; j < alpha.size(); ++j)
-      r.maxAlphaChange = std::max(r.maxAlphaChange, double(std::abs(alpha[j] - alpha0[j])));
+    const auto alpha = s.store().get(s.fields().alpha);
+    const auto id = s.store().get(s.fields().id);
+    for (Index i = 0; i < n; ++i)
+      for (Index k = 0; k < K; ++k)
+        r.maxAlphaChange = std::max(
+            r.maxAlphaChange, double(std::abs(alpha[std::size_t(i) * K + k] - alpha0[std::size_t(id[i]) * K + k])));
     if (s.time() < duration / 2) continue;
     const auto x = s.store().get(s.fields().x);
     const auto p = s.store().get(s.fields().p);

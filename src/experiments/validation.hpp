@@ -11,6 +11,9 @@
 
 namespace mixsph {
 
+// "explicit" or "implicit", as scene files name the drag integration.
+const char* integrationName(DragIntegration integration);
+
 // A tall, well-mixed column of three phases at rest in a closed box: after five drag
 // relaxation times, the mean drift u_mk of each phase in the middle third of the column,
 // averaged over a time window, against the terminal drift u_mk = g (rho_k - rho_m) / (k_d rho_m)

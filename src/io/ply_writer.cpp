@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "io/atomic_file.hpp"
+#include "io/id_order.hpp"
 
 namespace mixsph {
 
@@ -35,24 +36,17 @@ std::string encodePly(const MixtureSolver& solver) {
   const std::size_t start = out.size();
   out.resize(start + stride * n);
 
-  // Particle-id order: the sort reorders particles every step, files should not.
+  const std::vector<Index> order = particlesInIdOrder(solver);
   const auto id = s.get(f.id);
-  std::vector<Index> rank(n);
-  {
-    std::vector<Index> byId(solver.initialParticleCount(), ~0u);
-    for (Index i = 0; i < n; ++i) byId[id[i]] = i;
-    Index r = 0;
-    for (Index v : byId)
-      if (v != ~0u) rank[v] = r++;
-  }
   const auto x = s.get(f.x);
   const auto u = s.get(f.u);
   const auto rho = s.get(f.rho);
   const auto p = s.get(f.p);
   const auto alpha = s.get(f.alpha);
   const auto uk = s.get(f.uk);
-  forEachParticle(solver.policy(), n, [&](Index i) {
-    char* dst = out.data() + start + stride * rank[i];
+  forEachParticle(solver.policy(), n, [&](Index r) {
+    const Index i = order[r];
+    char* dst = out.data() + start + stride * r;
     float v[8 + 4 * kMaxPhases];
     v[0] = float(x[i].x);
     v[1] = float(x[i].y);

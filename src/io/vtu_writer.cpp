@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "io/id_order.hpp"
 
 namespace mixsph {
 
@@ -77,17 +78,6 @@ class AppendedData {
   std::string bytes_;
 };
 
-// Particle indices in id order: the sort reorders particles every step, files should not.
-std::vector<Index> idOrder(std::span<const Index> id, Index initialCount) {
-  std::vector<Index> byId(initialCount, ~0u);
-  for (Index i = 0; i < Index(id.size()); ++i) byId[id[i]] = i;
-  std::vector<Index> order;
-  order.reserve(id.size());
-  for (Index i : byId)
-    if (i != ~0u) order.push_back(i);
-  return order;
-}
-
 }  // namespace
 
 std::string escapeXml(std::string_view s) {
@@ -119,7 +109,7 @@ std::string encodeVtu(const MixtureSolver& solver) {
   const PhaseTable& phases = solver.phases();
   const Index K = phases.count();
   const Index n = s.size();
-  const std::vector<Index> order = idOrder(s.get(f.id), solver.initialParticleCount());
+  const std::vector<Index> order = particlesInIdOrder(solver);
   const auto x = s.get(f.x);
   const Real* xc[3] = {x.x, x.y, x.z};
   const auto u = s.get(f.u);

@@ -263,7 +263,7 @@ void MixtureSolver::checkHealth() const {
 
 void MixtureSolver::changeParams(const SolverParams& params) {
   if (params.spacing != params_.spacing || params.supportFactor != params_.supportFactor ||
-      params.domain.lo.x != params_.domain.lo.x || params.domain.hi.x != params_.domain.hi.x)
+      params.domain.lo != params_.domain.lo || params.domain.hi != params_.domain.hi)
     throw std::invalid_argument("changeParams: spacing, support and domain are fixed for a run");
   const double t = time();
   params_ = params;

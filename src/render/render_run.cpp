@@ -1,5 +1,7 @@
 #include "render/render_run.hpp"
 
+#include "io/run_output.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -48,9 +50,7 @@ RunRenderer::RunRenderer(const std::string& runDir, RenderSettings settings)
 }
 
 std::string RunRenderer::imagePath(std::uint64_t frame) const {
-  char name[64];
-  std::snprintf(name, sizeof name, "frame_%05llu.png", static_cast<unsigned long long>(frame));
-  return (fs::path(imageDir_) / name).string();
+  return (fs::path(imageDir_) / frameFileName(frame, "png")).string();
 }
 
 std::string RunRenderer::renderToPng(const FrameFile& frame) const {
