@@ -61,6 +61,10 @@ target_link_libraries(mixsph_core PUBLIC mixsph_options)
 
 add_library(mixsph_neighbors STATIC src/neighbors/cell_sort.cpp src/neighbors/neighbor_list.cpp)
 target_link_libraries(mixsph_neighbors PUBLIC mixsph_core)
+# The lists are counted and filled by different loops (scalar, vectorised, intrinsics); with
+# fused multiply-adds in some and not others, a pair at distance h could be counted by one
+# and not found by the other. Unfused, all compute |x_i - x_j|^2 to the same bits.
+target_compile_options(mixsph_neighbors PRIVATE -ffp-contract=off)
 
 add_library(mixsph_particles STATIC src/particles/field_store.cpp)
 target_link_libraries(mixsph_particles PUBLIC mixsph_core)

@@ -167,7 +167,8 @@ TEST(NeighborList, IsPaddedWithValidIndicesAfterTheLastList) {
   NeighborList list;
   list.build({}, grid, Real(0.1), s.x.view(), s.x.view(), s.cellStart, true);
   ASSERT_EQ(list.pairCount(), 2u);
-  for (int k = 0; k < NeighborList::kPadding; ++k) EXPECT_LT(list.rawIndices()[list.pairCount() + k], s.x.size());
+  const Index last = list.first(list.size() - 1) + list.count(list.size() - 1);
+  for (int k = 0; k < NeighborList::kPadding; ++k) EXPECT_LT(list.rawIndices()[last + k], s.x.size());
 }
 
 TEST(NeighborList, SortedBuildEqualsBruteForceIncludingOverfullNeighbourhoods) {
@@ -187,8 +188,10 @@ TEST(NeighborList, SortedBuildEqualsBruteForceIncludingOverfullNeighbourhoods) {
   // Two threads give the same lists.
   NeighborList two;
   two.buildSorted(ExecutionPolicy{2}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
-  EXPECT_TRUE(std::equal(list.offsets().begin(), list.offsets().end(), two.offsets().begin()));
-  EXPECT_TRUE(std::equal(list.rawIndices(), list.rawIndices() + list.pairCount(), two.rawIndices()));
+  for (Index i = 0; i < list.size(); ++i) {
+    ASSERT_EQ(list.first(i), two.first(i));
+    ASSERT_TRUE(std::ranges::equal(list[i], two[i]));
+  }
 }
 
 TEST(NeighborList, SortedBuildAgainstAnotherSortedSet) {
@@ -209,5 +212,38 @@ TEST(NeighborList, SortedBuildAgainstAnotherSortedSet) {
       if (squaredNorm(query[q.id[i]] - targets[j]) < h * h) expected.insert(j);
     for (Index j : list[i]) found.insert(t.id[j]);
     EXPECT_EQ(found, expected) << "query " << i;
+  }
+}
+
+// A sorted build sizes each group's storage from the previous build: lists that grew
+// (particles crowding together), shrank or vanished must still come out exact, with valid
+// indices after every list.
+TEST(NeighborList, SortedRebuildsStayExactAsTheParticlesMove) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<float> u(0.f, 0.3f);
+  const Real h = 0.03f;
+  const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(0.3, 0.3, 0.3), h);
+  const Box box{{0, 0, 0}, {0.3, 0.3, 0.3}};
+  std::vector<Vec3> x(4000);
+  for (Vec3& p : x) p = {u(rng), u(rng), u(rng)};
+  NeighborList list, two;
+  for (int round = 0; round < 4; ++round) {
+    if (round == 1)  // a third of the particles crowd into a corner: their groups overflow
+      for (std::size_t k = 0; k < x.size(); k += 3) x[k] = x[k] * Real(0.3);
+    if (round == 2) x.resize(1500);  // fewer particles than the storage has held
+    if (round == 3)
+      for (Vec3& p : x) p = {u(rng), u(rng), u(rng)};
+    const SortedSet s = sortByCell(grid, box, x);
+    list.buildSorted({}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
+    two.buildSorted(ExecutionPolicy{2}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
+    ASSERT_EQ(fromList(list, s.id), bruteForce(x, h)) << "round " << round;
+    Index pairs = 0;
+    for (Index i = 0; i < list.size(); ++i) {
+      pairs += list.count(i);
+      ASSERT_TRUE(std::ranges::equal(list[i], two[i])) << "round " << round << ", particle " << i;
+      for (int k = 0; k < NeighborList::kPadding; ++k)
+        ASSERT_LT(list.rawIndices()[list.first(i) + list.count(i) + k], s.x.size()) << "round " << round;
+    }
+    EXPECT_EQ(list.pairCount(), pairs);
   }
 }

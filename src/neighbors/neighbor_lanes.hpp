@@ -23,7 +23,7 @@ inline constexpr int kLanes = NeighborList::kPadding;
 // per-pair data stored alongside the list; padding lanes get slots past the list's end).
 template <class Body>
 inline void forEachNeighborLane(const NeighborList& list, Index i, Body&& body) {
-  const Index begin = list.offsets()[i], n = list.offsets()[i + 1] - begin;
+  const Index begin = list.first(i), n = list.count(i);
   const Index* nb = list.rawIndices() + begin;
   for (Index base = 0; base < n; base += kLanes) {
     const int m = int(std::min<Index>(kLanes, n - base));

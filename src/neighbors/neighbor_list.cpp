@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <stdexcept>
+
+#include "core/storage.hpp"
 
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -127,6 +130,13 @@ std::vector<std::uint8_t> targetsNearCells(const UniformGrid& grid, std::span<co
   return near;
 }
 
+void NeighborList::reserve(std::size_t entries, bool keep) {
+  if (keep)
+    growKeeping(indices_, entries);
+  else
+    growDiscarding(indices_, entries);
+}
+
 void NeighborList::build(const ExecutionPolicy& policy, const UniformGrid& grid, Real h, ConstVec3ArrayView query,
                          ConstVec3ArrayView targets, std::span<const Index> targetCellStart, bool excludeSelf,
                          std::span<const std::uint8_t> cellsNearTargets) {
@@ -135,16 +145,22 @@ void NeighborList::build(const ExecutionPolicy& policy, const UniformGrid& grid,
   const Index* cs = targetCellStart.data();
   const bool filter = !cellsNearTargets.empty();
   auto hasTargets = [&](const Vec3& x) { return !filter || cellsNearTargets[grid.cellIndex(x)] != 0; };
-  offsets_.resize(std::size_t(n) + 1);
-  offsets_[0] = 0;
+  start_.resize(n);
+  end_.resize(n);
   const Index self = excludeSelf ? 1 : 0;
+  // Counts first (kept in end_), then one contiguous run per particle.
   forEachParticle(policy, n, [&](Index i) {
     const Vec3 xi = query[i];
-    offsets_[i + 1] = hasTargets(xi) ? countWithin(grid, h2, xi, targets, cs) - self : 0;
+    end_[i] = hasTargets(xi) ? countWithin(grid, h2, xi, targets, cs) - self : 0;
   });
-  for (Index i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
-  const std::size_t needed = std::size_t(offsets_[n]) + kSlack;
-  if (indices_.size() < needed) indices_.resize(needed + needed / 8);
+  Index total = 0;
+  for (Index i = 0; i < n; ++i) {
+    start_[i] = total;
+    total += end_[i];
+    end_[i] = total;
+  }
+  pairs_ = used_ = total;
+  reserve(std::size_t(total) + kSlack, false);
 
   // Candidates are scanned 16 at a time; a scan may write up to 16 entries past the hits it
   // keeps. Within a block, particles are filled in order, so what runs past particle i's list
@@ -155,13 +171,13 @@ void NeighborList::build(const ExecutionPolicy& policy, const UniformGrid& grid,
   forEachBlock(
       policy, n,
       [&](Index begin, Index end, Index) {
-        const Index blockEnd = offsets_[end];
+        const Index blockEnd = end_[end - 1];
         for (Index i = begin; i < end; ++i) {
-          if (offsets_[i + 1] == offsets_[i]) continue;
+          if (end_[i] == start_[i]) continue;
           const Vec3 xi = query[i];
-          Index* out = indices_.data() + offsets_[i];
+          Index* out = indices_.data() + start_[i];
           const Index skip = excludeSelf ? i : ~Index(0);
-          const bool direct = offsets_[i + 1] + kScan <= blockEnd;
+          const bool direct = end_[i] + kScan <= blockEnd;
           std::array<Index, 2 * kScan> buf;
           Index found = 0;
           grid.forEachNeighborRow(xi, [&](Index c0, Index c1) {
@@ -180,15 +196,29 @@ void NeighborList::build(const ExecutionPolicy& policy, const UniformGrid& grid,
         }
       },
       kBlock);
-  std::fill_n(indices_.data() + offsets_[n], kSlack, Index(0));
+  std::fill_n(indices_.data() + used_, kSlack, Index(0));
 }
 
 namespace {
 
-// Gathers the targets of the 27 cells around cell (cx, cy, cz) into `buf`; false if they do
-// not fit.
+// The bounding box of the query particles [begin, end).
+struct Bounds {
+  Vec3 lo, hi;
+};
+Bounds boundsOf(ConstVec3ArrayView q, Index begin, Index end) {
+  Bounds b{q[begin], q[begin]};
+  for (Index i = begin + 1; i < end; ++i) {
+    b.lo = {std::min(b.lo.x, q.x[i]), std::min(b.lo.y, q.y[i]), std::min(b.lo.z, q.z[i])};
+    b.hi = {std::max(b.hi.x, q.x[i]), std::max(b.hi.y, q.y[i]), std::max(b.hi.z, q.z[i])};
+  }
+  return b;
+}
+
+// Gathers into `buf` the targets of the 27 cells around cell (cx, cy, cz) that lie within h
+// of the box `near` (only they can be within h of a point in it); false if the cells hold more
+// than the buffer does.
 bool gatherCandidates(const UniformGrid& grid, int cx, int cy, int cz, ConstVec3ArrayView t, const Index* cs,
-                      CandidateBuffer& buf) {
+                      const Bounds& near, Real h2, CandidateBuffer& buf) {
   const auto& d = grid.dims();
   buf.count = 0;
   const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, d[0] - 1);
@@ -196,14 +226,46 @@ bool gatherCandidates(const UniformGrid& grid, int cx, int cy, int cz, ConstVec3
     for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, d[1] - 1); ++y) {
       const Index b = cs[grid.cellIndex(x0, y, z)], e = cs[grid.cellIndex(x1, y, z) + 1];
       if (buf.count + (e - b) > CandidateBuffer::kCapacity) return false;
-      for (Index j = b; j < e; ++j) {
-        const Index o = buf.count + (j - b);
-        buf.x[o] = t.x[j];
-        buf.y[o] = t.y[j];
-        buf.z[o] = t.z[j];
-        buf.index[o] = j;
+      Index o = buf.count, j = b;
+#if defined(__AVX512F__) && !defined(MIXSPH_DOUBLE)
+      // Sixteen at a time: the distances to the box, and the kept ones compressed into place.
+      const __m512 lox = _mm512_set1_ps(near.lo.x), loy = _mm512_set1_ps(near.lo.y), loz = _mm512_set1_ps(near.lo.z);
+      const __m512 hix = _mm512_set1_ps(near.hi.x), hiy = _mm512_set1_ps(near.hi.y), hiz = _mm512_set1_ps(near.hi.z);
+      const __m512 zero = _mm512_setzero_ps(), limit = _mm512_set1_ps(h2);
+      const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+      // (_mm512_max_ps's undefined pass-through trips GCC 12's -Wmaybe-uninitialized.)
+      auto max16 = [](__m512 p, __m512 q) { return _mm512_mask_max_ps(p, __mmask16(0xFFFF), p, q); };
+      auto excess = [&](__m512 p, __m512 lo, __m512 hi) {
+        const __m512 over = max16(max16(_mm512_sub_ps(lo, p), _mm512_sub_ps(p, hi)), zero);
+        return _mm512_mul_ps(over, over);
+      };
+      for (; j < e; j += 16) {
+        const Index left = e - j;
+        const __mmask16 valid = left >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << left) - 1);
+        const __m512 px = _mm512_maskz_loadu_ps(valid, t.x + j), py = _mm512_maskz_loadu_ps(valid, t.y + j),
+                     pz = _mm512_maskz_loadu_ps(valid, t.z + j);
+        const __m512 d2 = _mm512_add_ps(_mm512_add_ps(excess(px, lox, hix), excess(py, loy, hiy)), excess(pz, loz, hiz));
+        const __mmask16 keep = _mm512_mask_cmp_ps_mask(valid, d2, limit, _CMP_LT_OQ);
+        _mm512_mask_compressstoreu_ps(buf.x + o, keep, px);
+        _mm512_mask_compressstoreu_ps(buf.y + o, keep, py);
+        _mm512_mask_compressstoreu_ps(buf.z + o, keep, pz);
+        _mm512_mask_compressstoreu_epi32(buf.index + o, keep, _mm512_add_epi32(_mm512_set1_epi32(int(j)), lane));
+        o += Index(__builtin_popcount(unsigned(keep)));
       }
-      buf.count += e - b;
+#endif
+      // Branch-free: every candidate is written, the cursor advances for those kept.
+      for (; j < e; ++j) {
+        const Real px = t.x[j], py = t.y[j], pz = t.z[j];
+        const Real ex = std::max(std::max(near.lo.x - px, px - near.hi.x), Real(0));
+        const Real ey = std::max(std::max(near.lo.y - py, py - near.hi.y), Real(0));
+        const Real ez = std::max(std::max(near.lo.z - pz, pz - near.hi.z), Real(0));
+        buf.x[o] = px;
+        buf.y[o] = py;
+        buf.z[o] = pz;
+        buf.index[o] = j;
+        o += ex * ex + ey * ey + ez * ez < h2 ? 1 : 0;
+      }
+      buf.count = o;
     }
   // Padding for the 16-wide scans (never counted: beyond count).
   for (Index o = buf.count; o < buf.count + 16; ++o) {
@@ -211,6 +273,13 @@ bool gatherCandidates(const UniformGrid& grid, int cx, int cy, int cz, ConstVec3
     buf.index[o] = 0;
   }
   return true;
+}
+
+// Targets in the nine rows of cells around x's cell: a bound on how many a scan may write.
+Index rowCandidates(const UniformGrid& grid, const Vec3& x, const Index* cs) {
+  Index count = 0;
+  grid.forEachNeighborRow(x, [&](Index c0, Index c1) { count += cs[c1 + 1] - cs[c0]; });
+  return count;
 }
 
 }  // namespace
@@ -226,94 +295,173 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
   const auto& d = grid.dims();
   const Index cells = grid.cellCount();
   const bool filter = !cellsNearTargets.empty();
-  offsets_.resize(std::size_t(n) + 1);
-  offsets_[0] = 0;
-  // Cells are handed out in groups; a group's queries are contiguous.
-  constexpr Index kGroup = 64;
-  auto forEachQueryCell = [&](auto&& perCell) {
-    forEachBlock(
-        policy, cells,
-        [&](Index c0, Index c1, Index) {
-          CandidateBuffer buf;
-          for (Index c = c0; c < c1; ++c) {
-            if (qs[c] == qs[c + 1]) continue;
-            if (filter && !cellsNearTargets[c]) {
-              perCell(c, nullptr);
-              continue;
+  start_.resize(n);
+  end_.resize(n);
+  // Cells are handed out in groups; a group's queries are contiguous, and so is its region
+  // of the storage.
+  constexpr Index kGroup = 64, kScan = 16;
+  const Index groups = blockCount(cells, kGroup);
+  auto cellsOf = [&](Index g) { return std::pair{g * kGroup, std::min(cells, (g + 1) * kGroup)}; };
+  auto queriesOf = [&](Index g) {
+    const auto [c0, c1] = cellsOf(g);
+    return qs[c1] - qs[c0];
+  };
+  if (groupUsed_.size() != groups) {  // first build, or a new grid
+    groupUsed_.assign(groups, 0);
+    groupQueries_.assign(groups, 0);
+  }
+  groupRegion_.resize(std::size_t(groups) + 1);
+
+  // The cells of a group, each with its candidates (pruned and buffered, or the rows of
+  // cells when they do not fit the buffer). perCell(c, buf): buf is null for the rows.
+  auto forEachCell = [&](Index g, CandidateBuffer& buf, auto&& perCell) {
+    const auto [c0, c1] = cellsOf(g);
+    for (Index c = c0; c < c1; ++c) {
+      if (qs[c] == qs[c + 1] || (filter && !cellsNearTargets[c])) continue;
+      const int cx = int(c % Index(d[0])), cy = int((c / Index(d[0])) % Index(d[1])),
+                cz = int(c / (Index(d[0]) * Index(d[1])));
+      const bool buffered =
+          gatherCandidates(grid, cx, cy, cz, targets, cs, boundsOf(query, qs[c], qs[c + 1]), h2, buf);
+      perCell(c, buffered ? &buf : nullptr);
+    }
+  };
+  // Fills group g's lists into [begin, limit) of the storage; the entries used, or ~0 if
+  // they might not fit (nothing of the group is valid then).
+  constexpr Index kOverflow = ~Index(0);
+  auto fillGroup = [&](Index g, Index begin, Index limit, CandidateBuffer& buf) {
+    std::array<Index, CandidateBuffer::kCapacity + kScan> spare;
+    const auto [c0, c1] = cellsOf(g);
+    for (Index i = qs[c0]; i < qs[c1]; ++i) start_[i] = end_[i] = begin;  // cells without targets
+    Index cursor = begin;
+    bool overflow = false;
+    forEachCell(g, buf, [&](Index c, const CandidateBuffer* cand) {
+      for (Index i = qs[c]; i < qs[c + 1] && !overflow; ++i) {
+        const Vec3 xi = query[i];
+        const Index bound = cand ? cand->count : rowCandidates(grid, xi, cs);
+        // Near the region's end the scan writes into `spare` first, and its hits are copied
+        // if they fit with the room the region keeps after its last list.
+        const bool direct = cursor + bound + kScan <= limit;
+        if (!direct && !cand) {
+          overflow = true;
+          return;
+        }
+        Index* out = direct ? indices_.data() + cursor : spare.data();
+        const Index skip = excludeSelf ? i : ~Index(0);
+        Index found = 0;
+        if (cand) {
+          for (Index j0 = 0; j0 < cand->count; j0 += kScan)
+            found += appendWithin(*cand, j0, std::min(cand->count, j0 + kScan), xi, h2, skip, out + found);
+          if (!direct) {
+            if (cursor + found + kSlack > limit) {
+              overflow = true;
+              return;
             }
-            const int cx = int(c % Index(d[0])), cy = int((c / Index(d[0])) % Index(d[1])),
-                      cz = int(c / (Index(d[0]) * Index(d[1])));
-            perCell(c, gatherCandidates(grid, cx, cy, cz, targets, cs, buf) ? &buf : nullptr);
+            std::copy_n(spare.data(), found, indices_.data() + cursor);
           }
-        },
-        kGroup);
+        } else {
+          grid.forEachNeighborRow(xi, [&](Index r0, Index r1) {
+            for (Index j0 = cs[r0]; j0 < cs[r1 + 1]; j0 += kScan)
+              found += appendWithin(targets, j0, std::min(cs[r1 + 1], j0 + kScan), xi, h2, skip, out + found);
+          });
+        }
+        start_[i] = cursor;
+        end_[i] = cursor += found;
+      }
+    });
+    if (overflow) return kOverflow;
+    std::fill_n(indices_.data() + cursor, kSlack, Index(0));  // valid indices after the last list
+    return cursor - begin;
   };
 
-  // Count. A cell whose neighbourhood overflows the buffer falls back to the row scan.
-  forEachQueryCell([&](Index c, const CandidateBuffer* buf) {
-    for (Index i = qs[c]; i < qs[c + 1]; ++i) {
-      const Index skip = excludeSelf ? i : ~Index(0);
-      if (buf) {
-        offsets_[i + 1] = countWithin(*buf, query[i], h2, skip);
-      } else if (filter && !cellsNearTargets[c]) {
-        offsets_[i + 1] = 0;
-      } else {
-        offsets_[i + 1] = countWithin(grid, h2, query[i], targets, cs) - (excludeSelf ? 1 : 0);
-      }
-    }
-  });
-  for (Index i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
-  const std::size_t needed = std::size_t(offsets_[n]) + kSlack;
-  if (indices_.size() < needed) indices_.resize(needed + needed / 32);
-
-  // Fill. Scans write up to 16 entries past what they keep; what runs past particle i's list
-  // is overwritten by the particles after it in the same group of cells. Particles whose list
-  // ends within 16 entries of their group's end go through a small buffer instead, so that
-  // nothing is written into the next group, which another thread may be filling.
-  constexpr Index kScan = 16;
+  // Regions: what the group's cells held the last time, a 32nd more, and room for the
+  // scans. The first build has no history: every group takes the exact path below.
+  Index total = 0;
+  const double perQuery = n > 0 ? double(used_) / double(n) : 0.0;  // the last build's
+  for (Index g = 0; g < groups; ++g) {
+    groupRegion_[g] = total;
+    const Index queries = queriesOf(g), before = groupQueries_[g];
+    if (queries == 0) continue;
+    // Scaled by the change in the group's particle count: fluid moves from cell to cell.
+    const Index estimate = before > 0 ? Index(std::uint64_t(groupUsed_[g]) * queries / before)
+                                      : Index(perQuery * double(queries));
+    total += estimate + estimate / 32 + 2 * kSlack;
+  }
+  groupRegion_[groups] = total;
+  reserve(std::size_t(total) + kSlack, false);
   forEachBlock(
-      policy, cells,
-      [&](Index c0, Index c1, Index) {
-        const Index groupEnd = offsets_[qs[c1]];
+      policy, groups,
+      [&](Index g0, Index g1, Index) {
         CandidateBuffer buf;
-        for (Index c = c0; c < c1; ++c) {
-          if (qs[c] == qs[c + 1] || (filter && !cellsNearTargets[c])) continue;
-          const int cx = int(c % Index(d[0])), cy = int((c / Index(d[0])) % Index(d[1])),
-                    cz = int(c / (Index(d[0]) * Index(d[1])));
-          const bool buffered = gatherCandidates(grid, cx, cy, cz, targets, cs, buf);
-          for (Index i = qs[c]; i < qs[c + 1]; ++i) {
-            if (offsets_[i + 1] == offsets_[i]) continue;
-            const Vec3 xi = query[i];
-            Index* out = indices_.data() + offsets_[i];
-            const Index skip = excludeSelf ? i : ~Index(0);
-            const bool direct = offsets_[i + 1] + kScan <= groupEnd;
-            std::array<Index, 2 * kScan> tmp;
-            Index found = 0;
-            auto scan = [&](auto&& append, Index b, Index e) {
-              for (Index j0 = b; j0 < e; j0 += kScan) {
-                const Index j1 = std::min(e, j0 + kScan);
-                if (direct) {
-                  found += append(j0, j1, out + found);
-                } else {
-                  const Index m = append(j0, j1, tmp.data());
-                  std::copy_n(tmp.data(), m, out + found);
-                  found += m;
-                }
-              }
-            };
-            if (buffered) {
-              scan([&](Index b, Index e, Index* o) { return appendWithin(buf, b, e, xi, h2, skip, o); }, 0, buf.count);
-            } else {
-              grid.forEachNeighborRow(xi, [&](Index r0, Index r1) {
-                scan([&](Index b, Index e, Index* o) { return appendWithin(targets, b, e, xi, h2, skip, o); }, cs[r0],
-                     cs[r1 + 1]);
-              });
-            }
-          }
-        }
+        for (Index g = g0; g < g1; ++g)
+          groupUsed_[g] = queriesOf(g) > 0 ? fillGroup(g, groupRegion_[g], groupRegion_[g + 1], buf) : 0;
       },
-      kGroup);
-  std::fill_n(indices_.data() + offsets_[n], kSlack, Index(0));
+      1);
+
+  // Groups that outgrew their regions: counted exactly, given regions after the others (in
+  // group order, whatever the thread count) and filled again. If those do not fit the
+  // storage, every group is counted and the storage refilled from scratch, rather than grown
+  // with its contents (which would hold two lists at once).
+  std::vector<Index>& redo = groupRegion_;  // reused: the regions are no longer needed
+  Index redoCount = 0;
+  for (Index g = 0; g < groups; ++g)
+    if (groupUsed_[g] == kOverflow) redo[redoCount++] = g;
+  auto sizeRedoGroups = [&] {  // each redo group's exact need, with room for the scans
+    forEachBlock(
+        policy, redoCount,
+        [&](Index r0, Index r1, Index) {
+          CandidateBuffer buf;
+          for (Index r = r0; r < r1; ++r) {
+            Index need = 0, widest = 0;
+            forEachCell(redo[r], buf, [&](Index c, const CandidateBuffer* cand) {
+              for (Index i = qs[c]; i < qs[c + 1]; ++i) {
+                const Index skip = excludeSelf ? i : ~Index(0);
+                need += cand ? countWithin(*cand, query[i], h2, skip)
+                             : countWithin(grid, h2, query[i], targets, cs) - (excludeSelf ? 1 : 0);
+                // Scans of the rows (cells too full to buffer) need room for all their candidates.
+                if (!cand) widest = std::max(widest, rowCandidates(grid, query[i], cs) + kScan);
+              }
+            });
+            groupUsed_[redo[r]] = need + widest + kSlack;
+          }
+        },
+        1);
+    Index extra = 0;
+    for (Index r = 0; r < redoCount; ++r) extra += groupUsed_[redo[r]];
+    return extra;
+  };
+  if (redoCount > 0) {
+    Index extra = sizeRedoGroups();
+    if (std::size_t(total) + extra + kSlack > indices_.size()) {
+      redoCount = 0;
+      for (Index g = 0; g < groups; ++g)
+        if (queriesOf(g) > 0) redo[redoCount++] = g;
+      extra = sizeRedoGroups();
+      total = 0;
+      reserve(std::size_t(extra) + kSlack, false);
+    }
+    std::vector<Index>& redoBegin = redoBegin_;
+    redoBegin.resize(std::size_t(redoCount) + 1);
+    for (Index r = 0; r < redoCount; ++r) {
+      redoBegin[r] = total;
+      total += groupUsed_[redo[r]];
+    }
+    redoBegin[redoCount] = total;
+    forEachBlock(
+        policy, redoCount,
+        [&](Index r0, Index r1, Index) {
+          CandidateBuffer buf;
+          for (Index r = r0; r < r1; ++r) groupUsed_[redo[r]] = fillGroup(redo[r], redoBegin[r], redoBegin[r + 1], buf);
+        },
+        1);
+    for (Index r = 0; r < redoCount; ++r)
+      if (groupUsed_[redo[r]] == kOverflow)
+        throw std::logic_error("neighbour search: a group's lists outgrew their exact count");
+  }
+  for (Index g = 0; g < groups; ++g) groupQueries_[g] = queriesOf(g);
+  used_ = total;
+  std::fill_n(indices_.data() + used_, kSlack, Index(0));
+  pairs_ = 0;
+  for (Index i = 0; i < n; ++i) pairs_ += end_[i] - start_[i];
 }
 
 }  // namespace mixsph

@@ -1,9 +1,10 @@
 #pragma once
-// Compact (CSR) neighbour lists: for each query particle i, the indices of the target
-// particles j with |x_i - x_j| < h, in increasing j. Built once per step and read by every
-// pass of the step. Storage is reused from step to step, so a step allocates nothing once
-// the particle count has settled. kPadding valid indices follow the last list, so that the
-// vectorised neighbour loops (neighbor_lanes.hpp) may read a full group past any list's end.
+// Compact neighbour lists: for each query particle i, the indices of the target particles j
+// with |x_i - x_j| < h, in increasing j, one contiguous run of a shared storage. Built once per
+// step and read by every pass of the step. Storage is reused from step to step, so a step
+// allocates nothing once the particle count has settled. kPadding valid indices follow every
+// list, so that the vectorised neighbour loops (neighbor_lanes.hpp) may read a full group past
+// any list's end.
 
 #include <cstdint>
 #include <span>
@@ -30,27 +31,48 @@ class NeighborList {
 
   // The same for query points that are themselves sorted by cell (queryCellStart their ranges),
   // the solver's case, faster: the candidates of a cell's 27-cell neighbourhood are gathered
-  // once into one contiguous buffer and scanned for every query of the cell.
+  // once into one contiguous buffer, pruned to those within h of the cell's queries, and
+  // scanned for every query of the cell, in one pass: each group of cells fills a region
+  // sized from what the same cells held the last time, and only groups that outgrew theirs
+  // are counted and filled again.
   void buildSorted(const ExecutionPolicy& policy, const UniformGrid& grid, Real h, ConstVec3ArrayView query,
                    std::span<const Index> queryCellStart, ConstVec3ArrayView targets,
                    std::span<const Index> targetCellStart, bool excludeSelf,
                    std::span<const std::uint8_t> cellsNearTargets = {});
 
-  Index size() const { return Index(offsets_.size()) - 1; }
+  Index size() const { return Index(start_.size()); }
+  // Particle i's neighbours are entries [first(i), first(i) + count(i)) of the storage, in
+  // increasing index order. Lists of consecutive particles are mostly adjacent, with gaps
+  // between groups of cells; at least kPadding valid indices follow every list.
+  Index first(Index i) const { return start_[i]; }
+  Index count(Index i) const { return end_[i] - start_[i]; }
   std::span<const Index> operator[](Index i) const {
-    return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
+    return {indices_.data() + start_[i], indices_.data() + end_[i]};
   }
-  std::span<const Index> offsets() const { return offsets_; }
   const Index* rawIndices() const { return indices_.data(); }
-  Index pairCount() const { return offsets_.back(); }
-  std::size_t allocatedBytes() const { return (offsets_.capacity() + indices_.capacity()) * sizeof(Index); }
+  // The number of (i, j) pairs, and the storage entries in use, gaps included (per-pair
+  // data kept alongside the lists is indexed by storage position).
+  Index pairCount() const { return pairs_; }
+  Index storageUsed() const { return used_; }
+  std::size_t allocatedBytes() const {
+    return (start_.capacity() + end_.capacity() + indices_.capacity() + groupUsed_.capacity() +
+            groupQueries_.capacity() + groupRegion_.capacity() + redoBegin_.capacity()) *
+           sizeof(Index);
+  }
 
  private:
   // The vectorised scan stores whole registers of 16 indices, running up to 15 entries past a
-  // list's end; the slack after the last list absorbs that.
+  // list's end; every region keeps that much room after its last list.
   static constexpr int kSlack = 16;
-  std::vector<Index> offsets_{0};
+  // Room for `entries`, with the current contents kept or not.
+  void reserve(std::size_t entries, bool keep);
+
+  std::vector<Index> start_, end_;
   std::vector<Index> indices_ = std::vector<Index>(kSlack, 0);
+  Index pairs_ = 0, used_ = 0;
+  // buildSorted's groups of cells: entries and queries of each the last time, this time's
+  // regions, and those of the groups filled again.
+  std::vector<Index> groupUsed_, groupQueries_, groupRegion_, redoBegin_;
 };
 
 // Per cell of `grid`: 1 if a target lies in the cell or one of its 26 neighbours.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/storage.hpp"
+
 namespace mixsph {
 
 namespace {
@@ -56,7 +58,7 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
   negative_.resize(n);
   marked_.assign(n, 0);
   const std::size_t slots = pairFluxSlots(neighbors) * D;
-  if (fluxes_.size() < slots) fluxes_.resize(slots + slots / 32);
+  growDiscarding(fluxes_, slots);
 
   // First prediction, lambda = 1 everywhere; every pair's fluxes are kept.
   dispatchPhaseCount(K, [&](auto KC) {

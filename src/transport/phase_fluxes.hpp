@@ -56,10 +56,10 @@ inline FluxGeometry fluxGeometry(const CubicSplineKernel& kernel, Real twoCdV0, 
 // position plus kLanes - 1 slots per earlier particle, so that the padding lanes of the last
 // group write into room of i's own and the loop needs no branch.
 inline std::size_t pairFluxSlot(const NeighborList& list, Index i) {
-  return std::size_t(list.offsets()[i]) + std::size_t(kLanes - 1) * i;
+  return std::size_t(list.first(i)) + std::size_t(kLanes - 1) * i;
 }
 inline std::size_t pairFluxSlots(const NeighborList& list) {
-  return pairFluxSlot(list, list.size());
+  return std::size_t(list.storageUsed()) + std::size_t(kLanes - 1) * list.size();
 }
 
 template <Index KC, class Weight, class Flux = Real>
