@@ -44,7 +44,14 @@ bool correctPrediction(const NeighborList& neighbors, Index i, Index phases, Rea
 
 std::size_t LambdaCorrection::allocatedBytes() const {
   return (lambda_.capacity() + lambdaBefore_.capacity()) * sizeof(Real) + fluxes_.capacity() * sizeof(KeptFlux) +
-         negative_.capacity() + marked_.capacity() + (negativeList_.capacity() + dirtyList_.capacity()) * sizeof(Index);
+         negative_.capacity() + updated_.capacity() + negativeList_.capacity() * sizeof(Index);
+}
+
+void LambdaCorrection::collectNegatives() {
+  // In increasing particle order: the same list for any thread count.
+  negativeList_.clear();
+  for (Index i = 0; i < Index(negative_.size()); ++i)
+    if (negative_[i]) negativeList_.push_back(i);
 }
 
 void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
@@ -56,7 +63,7 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
   lambda_.assign(n, Real(1));
   lambdaBefore_.assign(n, Real(1));
   negative_.resize(n);
-  marked_.assign(n, 0);
+  updated_.assign(n, 0);
   const std::size_t slots = pairFluxSlots(neighbors) * D;
   growDiscarding(fluxes_, slots);
 
@@ -67,9 +74,7 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
           in, kernel, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K], fluxes_.data());
     });
   });
-  negativeList_.clear();
-  for (Index i = 0; i < n; ++i)
-    if (negative_[i]) negativeList_.push_back(i);
+  collectNegatives();
   report.correctedParticles = Index(negativeList_.size());
 
   const Real* lambda = lambda_.data();
@@ -85,37 +90,31 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
       for (Index k = 0; k < K; ++k)
         if (pred[k] < Real(0)) factor = std::min(factor, a[k] / (a[k] - pred[k]));
       lambda_[i] *= factor;
+      updated_[i] = 1;
     });
-    // The particles whose predictions change: the updated ones and their neighbours. Marking
-    // is serial (a scatter), in increasing particle order, so the list is the same for any
-    // thread count.
-    dirtyList_.clear();
-    auto mark = [&](Index j) {
-      if (!marked_[j]) {
-        marked_[j] = 1;
-        dirtyList_.push_back(j);
-      }
-    };
-    for (Index i : negativeList_) {
-      mark(i);
-      for (Index j : neighbors[i]) mark(j);
-    }
-    // alpha~_i += dt sum_j (lambda_ij' - lambda_ij) T_ij over the kept fluxes.
+    // The particles whose predictions change are the updated ones and their neighbours: each
+    // particle looks at its own neighbours' flags (gather form, in parallel), and re-predicts
+    // with the kept fluxes if one was updated: alpha~_i += dt sum_j (lambda_ij' - lambda_ij) T_ij.
+    // A particle that is not re-predicted keeps its sign, which was non-negative: a negative
+    // one was updated.
+    const std::uint8_t* updated = updated_.data();
     dispatchPhaseCount(K, [&](auto KC) {
-      forEachParticle(policy, Index(dirtyList_.size()), [&](Index t) {
-        const Index i = dirtyList_[t];
-        negative_[i] =
-            correctPrediction<KC>(neighbors, i, K, dt, lambda, before, fluxes_.data(), &alphaNext[std::size_t(i) * K]);
+      forEachParticle(policy, n, [&](Index i) {
+        bool changed = updated[i] != 0;
+        if (!changed)
+          for (Index j : neighbors[i]) changed |= updated[j] != 0;
+        if (changed)
+          negative_[i] = correctPrediction<KC>(neighbors, i, K, dt, lambda, before, fluxes_.data(),
+                                               &alphaNext[std::size_t(i) * K]);
       });
     });
-    // The lambdas of this round become the reference of the next; only re-predicted particles
-    // can have changed sign.
-    for (Index i : negativeList_) lambdaBefore_[i] = lambda_[i];
-    negativeList_.clear();
-    for (Index i : dirtyList_) {
-      marked_[i] = 0;
-      if (negative_[i]) negativeList_.push_back(i);
-    }
+    // The lambdas of this round become the reference of the next.
+    forEachParticle(policy, Index(negativeList_.size()), [&](Index t) {
+      const Index i = negativeList_[t];
+      lambdaBefore_[i] = lambda_[i];
+      updated_[i] = 0;
+    });
+    collectNegatives();
   }
 }
 

@@ -40,8 +40,10 @@ class LambdaCorrection final : public TransportScheme {
   int maxIterations_;
   std::vector<Real> lambda_, lambdaBefore_;
   std::vector<KeptFlux> fluxes_;
-  std::vector<std::uint8_t> negative_, marked_;
-  std::vector<Index> negativeList_, dirtyList_;
+  // The particles whose fractions are negative (in list form too) and those updated this round.
+  void collectNegatives();
+  std::vector<std::uint8_t> negative_, updated_;
+  std::vector<Index> negativeList_;
 };
 
 }  // namespace mixsph
