@@ -8,15 +8,15 @@
 
 namespace mixsph {
 
-// Makes v hold at least `entries` elements, with an eighth to spare when it has to grow, so
-// that slowly growing demands (lists lengthening as a fluid settles) do not reallocate every
-// step. The old contents are dropped when it grows.
+// Makes v hold at least `entries` elements, with entries / spareDivisor to spare when it has
+// to grow, so that slowly growing demands (lists lengthening as a fluid settles) do not
+// reallocate every step. The old contents are dropped when it grows.
 template <class T>
-void growDiscarding(std::vector<T>& v, std::size_t entries) {
+void growDiscarding(std::vector<T>& v, std::size_t entries, std::size_t spareDivisor = 8) {
   if (v.size() >= entries) return;
   std::vector<T>().swap(v);  // the old block goes first
-  v.reserve(entries + entries / 8);
-  v.resize(entries + entries / 8);
+  v.reserve(entries + entries / spareDivisor);
+  v.resize(entries + entries / spareDivisor);
 }
 
 // The same, keeping the contents: the one case that holds two blocks at once.

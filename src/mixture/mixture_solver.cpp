@@ -30,7 +30,7 @@ UniformGrid makeGrid(const SolverParams& params, ConstVec3ArrayView wallPoints) 
 
 }  // namespace
 
-MixtureSolver::MixtureSolver(const SolverParams& params, PhaseTable phases, const InitialFluid& fluid,
+MixtureSolver::MixtureSolver(const SolverParams& params, PhaseTable phases, InitialFluid fluid,
                              std::unique_ptr<BoundaryModel> walls, ExecutionPolicy policy)
     : params_(params),
       phases_(std::move(phases)),
@@ -68,6 +68,8 @@ MixtureSolver::MixtureSolver(const SolverParams& params, PhaseTable phases, cons
       uk[std::size_t(i) * K + k] = u[i];
     }
   }
+  // The initial state is in the store now; its copy goes before the lists are allocated.
+  fluid = InitialFluid{};
   updateFromFractions();
 
   grid_ = makeGrid(params_, walls_->particlePositions());

@@ -57,7 +57,7 @@ struct StageTimes {
 
 class MixtureSolver {
  public:
-  MixtureSolver(const SolverParams& params, PhaseTable phases, const InitialFluid& fluid,
+  MixtureSolver(const SolverParams& params, PhaseTable phases, InitialFluid fluid,
                 std::unique_ptr<BoundaryModel> walls, ExecutionPolicy policy = {});
 
   // Advances by one time step; throws BlowUpError if the state stops being finite or a

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <type_traits>
 
+#include "core/parallel.hpp"
 #include "core/vec3.hpp"
 #include "neighbors/neighbor_list.hpp"
 
@@ -35,6 +36,19 @@ inline void forEachNeighborLane(const NeighborList& list, Index i, Body&& body) 
         body(t, group[t], t < m ? Real(1) : Real(0));
     }
   }
+}
+
+// fn(i) for every particle of `list`, each of its segments by one thread in increasing i:
+// for loops that store per-pair data at storage positions, kLanes - 1 past each list's end.
+template <class Fn>
+void forEachParticleBySegment(const ExecutionPolicy& policy, const NeighborList& list, Fn&& fn) {
+  const std::span<const Index> seg = list.segments();
+  forEachBlock(
+      policy, Index(seg.size()) - 1,
+      [&](Index s0, Index s1, Index) {
+        for (Index i = seg[s0]; i < seg[s1]; ++i) fn(i);
+      },
+      1);
 }
 
 inline Real laneSum(const Real (&v)[kLanes]) {

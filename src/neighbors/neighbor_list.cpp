@@ -148,50 +148,49 @@ void NeighborList::build(const ExecutionPolicy& policy, const UniformGrid& grid,
   start_.resize(n);
   end_.resize(n);
   const Index self = excludeSelf ? 1 : 0;
-  // Counts first (kept in end_), then one contiguous run per particle.
+  // Counts first (kept in end_), then one contiguous run per particle; each block of
+  // particles is a segment, with kSlack free entries after it.
+  constexpr Index kBlock = 512, kScan = 16;
   forEachParticle(policy, n, [&](Index i) {
     const Vec3 xi = query[i];
     end_[i] = hasTargets(xi) ? countWithin(grid, h2, xi, targets, cs) - self : 0;
   });
   Index total = 0;
+  pairs_ = 0;
+  segments_.clear();
   for (Index i = 0; i < n; ++i) {
+    if (i % kBlock == 0) {
+      segments_.push_back(i);
+      if (i > 0) total += kSlack;
+    }
     start_[i] = total;
     total += end_[i];
+    pairs_ += end_[i];
     end_[i] = total;
   }
-  pairs_ = used_ = total;
+  segments_.push_back(n);
+  used_ = total;
   reserve(std::size_t(total) + kSlack, false);
 
   // Candidates are scanned 16 at a time; a scan may write up to 16 entries past the hits it
   // keeps. Within a block, particles are filled in order, so what runs past particle i's list
-  // is overwritten by the particles after it. Particles whose list ends within 16 entries of
-  // the block's end go through a buffer instead, so that nothing is written into the next
-  // block, which another thread may be filling.
-  constexpr Index kBlock = 512, kScan = 16;
+  // is overwritten by the particles after it, and what runs past the block's last list stays
+  // in the free entries after it (valid indices: zeros, or candidates the scan wrote).
+  for (Index s = 1; s < Index(segments_.size()); ++s)
+    std::fill_n(indices_.data() + end_[segments_[s] - 1], kSlack, Index(0));
   forEachBlock(
       policy, n,
       [&](Index begin, Index end, Index) {
-        const Index blockEnd = end_[end - 1];
         for (Index i = begin; i < end; ++i) {
           if (end_[i] == start_[i]) continue;
           const Vec3 xi = query[i];
           Index* out = indices_.data() + start_[i];
           const Index skip = excludeSelf ? i : ~Index(0);
-          const bool direct = end_[i] + kScan <= blockEnd;
-          std::array<Index, 2 * kScan> buf;
           Index found = 0;
           grid.forEachNeighborRow(xi, [&](Index c0, Index c1) {
             const Index b = cs[c0], e = cs[c1 + 1];
-            for (Index j0 = b; j0 < e; j0 += kScan) {
-              const Index j1 = std::min(e, j0 + kScan);
-              if (direct) {
-                found += appendWithin(targets, j0, j1, xi, h2, skip, out + found);
-              } else {
-                const Index m = appendWithin(targets, j0, j1, xi, h2, skip, buf.data());
-                std::copy_n(buf.data(), m, out + found);
-                found += m;
-              }
-            }
+            for (Index j0 = b; j0 < e; j0 += kScan)
+              found += appendWithin(targets, j0, std::min(e, j0 + kScan), xi, h2, skip, out + found);
           });
         }
       },
@@ -458,6 +457,9 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
         throw std::logic_error("neighbour search: a group's lists outgrew their exact count");
   }
   for (Index g = 0; g < groups; ++g) groupQueries_[g] = queriesOf(g);
+  segments_.resize(std::size_t(groups) + 1);  // a group's lists share its region
+  for (Index g = 0; g < groups; ++g) segments_[g] = qs[cellsOf(g).first];
+  segments_[groups] = n;
   used_ = total;
   std::fill_n(indices_.data() + used_, kSlack, Index(0));
   pairs_ = 0;

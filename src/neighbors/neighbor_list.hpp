@@ -50,12 +50,17 @@ class NeighborList {
     return {indices_.data() + start_[i], indices_.data() + end_[i]};
   }
   const Index* rawIndices() const { return indices_.data(); }
+  // Particles [segments()[s], segments()[s + 1]) have adjacent lists, and at least kSlack
+  // entries after the segment's last list belong to no list: per-pair data indexed by storage
+  // position may be written up to kLanes - 1 entries past each list's end, by one thread that
+  // goes through the whole segment in order (forEachParticleBySegment).
+  std::span<const Index> segments() const { return segments_; }
   // The number of (i, j) pairs, and the storage entries in use, gaps included (per-pair
   // data kept alongside the lists is indexed by storage position).
   Index pairCount() const { return pairs_; }
   Index storageUsed() const { return used_; }
   std::size_t allocatedBytes() const {
-    return (start_.capacity() + end_.capacity() + indices_.capacity() + groupUsed_.capacity() +
+    return (start_.capacity() + end_.capacity() + segments_.capacity() + indices_.capacity() + groupUsed_.capacity() +
             groupQueries_.capacity() + groupRegion_.capacity() + redoBegin_.capacity()) *
            sizeof(Index);
   }
@@ -67,7 +72,7 @@ class NeighborList {
   // Room for `entries`, with the current contents kept or not.
   void reserve(std::size_t entries, bool keep);
 
-  std::vector<Index> start_, end_;
+  std::vector<Index> start_, end_, segments_;
   std::vector<Index> indices_ = std::vector<Index>(kSlack, 0);
   Index pairs_ = 0, used_ = 0;
   // buildSorted's groups of cells: entries and queries of each the last time, this time's

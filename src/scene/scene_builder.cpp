@@ -92,9 +92,10 @@ std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string&
   std::unique_ptr<BoundaryModel> walls;
   switch (scene.solver.boundary) {
     case BoundaryMethod::Akinci:
-      walls = std::make_unique<AkinciBoundary>(BoundaryParticles(s.walls));
+      walls = std::make_unique<AkinciBoundary>(BoundaryParticles(std::move(s.walls)));
   }
-  return std::make_unique<MixtureSolver>(scene.solver, PhaseTable(scene.phases), s.fluid, std::move(walls), policy);
+  return std::make_unique<MixtureSolver>(scene.solver, PhaseTable(scene.phases), std::move(s.fluid), std::move(walls),
+                                         policy);
 }
 
 }  // namespace mixsph

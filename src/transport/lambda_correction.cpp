@@ -44,14 +44,7 @@ bool correctPrediction(const NeighborList& neighbors, Index i, Index phases, Rea
 
 std::size_t LambdaCorrection::allocatedBytes() const {
   return (lambda_.capacity() + lambdaBefore_.capacity()) * sizeof(Real) + fluxes_.capacity() * sizeof(KeptFlux) +
-         negative_.capacity() + updated_.capacity() + negativeList_.capacity() * sizeof(Index);
-}
-
-void LambdaCorrection::collectNegatives() {
-  // In increasing particle order: the same list for any thread count.
-  negativeList_.clear();
-  for (Index i = 0; i < Index(negative_.size()); ++i)
-    if (negative_[i]) negativeList_.push_back(i);
+         negative_.capacity() + updated_.capacity();
 }
 
 void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
@@ -65,25 +58,26 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
   negative_.resize(n);
   updated_.assign(n, 0);
   const std::size_t slots = pairFluxSlots(neighbors) * D;
-  growDiscarding(fluxes_, slots);
+  growDiscarding(fluxes_, slots, 32);
 
   // First prediction, lambda = 1 everywhere; every pair's fluxes are kept.
   dispatchPhaseCount(K, [&](auto KC) {
-    forEachParticle(policy, n, [&](Index i) {
+    forEachParticleBySegment(policy, neighbors, [&](Index i) {
       negative_[i] = predictParticle<KC>(
           in, kernel, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K], fluxes_.data());
     });
   });
-  collectNegatives();
-  report.correctedParticles = Index(negativeList_.size());
+  auto negatives = [&] { return Index(std::count(negative_.begin(), negative_.end(), std::uint8_t(1))); };
+  Index negativeCount = negatives();
+  report.correctedParticles = negativeCount;
 
   const Real* lambda = lambda_.data();
   const Real* before = lambdaBefore_.data();
   const Real dt = in.dt;
-  for (report.iterations = 0; int(report.iterations) < maxIterations_ && !negativeList_.empty(); ++report.iterations) {
+  for (report.iterations = 0; int(report.iterations) < maxIterations_ && negativeCount > 0; ++report.iterations) {
     // Eq. 21 on the particles that went negative; Delta alpha = alpha~ - alpha^n.
-    forEachParticle(policy, Index(negativeList_.size()), [&](Index t) {
-      const Index i = negativeList_[t];
+    forEachParticle(policy, n, [&](Index i) {
+      if (!negative_[i]) return;
       const Real* a = &in.alpha[std::size_t(i) * K];
       const Real* pred = &alphaNext[std::size_t(i) * K];
       Real factor = Real(1);
@@ -109,12 +103,12 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
       });
     });
     // The lambdas of this round become the reference of the next.
-    forEachParticle(policy, Index(negativeList_.size()), [&](Index t) {
-      const Index i = negativeList_[t];
+    forEachParticle(policy, n, [&](Index i) {
+      if (!updated_[i]) return;
       lambdaBefore_[i] = lambda_[i];
       updated_[i] = 0;
     });
-    collectNegatives();
+    negativeCount = negatives();
   }
 }
 

@@ -40,10 +40,8 @@ class LambdaCorrection final : public TransportScheme {
   int maxIterations_;
   std::vector<Real> lambda_, lambdaBefore_;
   std::vector<KeptFlux> fluxes_;
-  // The particles whose fractions are negative (in list form too) and those updated this round.
-  void collectNegatives();
+  // Per particle: whether a fraction is negative, and whether lambda was updated this round.
   std::vector<std::uint8_t> negative_, updated_;
-  std::vector<Index> negativeList_;
 };
 
 }  // namespace mixsph

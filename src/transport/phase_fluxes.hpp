@@ -52,14 +52,15 @@ inline FluxGeometry fluxGeometry(const CubicSplineKernel& kernel, Real twoCdV0, 
 // pair weight w_ij = weight(j) (lambda_ij; 1 without correction). Writes the K predictions to
 // `out` and returns whether any is negative. KC is the phase count if known at compile time,
 // else 0 (dispatchPhaseCount). If `pairFluxes` is given, the K-1 fluxes T_ij of every pair are
-// stored there (for the lambda correction), particle i's at pairFluxSlot(i) on: its list
-// position plus kLanes - 1 slots per earlier particle, so that the padding lanes of the last
-// group write into room of i's own and the loop needs no branch.
+// stored there (for the lambda correction), particle i's at pairFluxSlot(i) on: its list's
+// storage position. The padding lanes of the last group write up to kLanes - 1 slots further,
+// into the next list's slots (rewritten when that particle's turn comes) or the free entries
+// after the segment: the loop goes by segment (forEachParticleBySegment) and needs no branch.
 inline std::size_t pairFluxSlot(const NeighborList& list, Index i) {
-  return std::size_t(list.first(i)) + std::size_t(kLanes - 1) * i;
+  return std::size_t(list.first(i));
 }
 inline std::size_t pairFluxSlots(const NeighborList& list) {
-  return std::size_t(list.storageUsed()) + std::size_t(kLanes - 1) * list.size();
+  return std::size_t(list.storageUsed()) + std::size_t(kLanes);
 }
 
 template <Index KC, class Weight, class Flux = Real>
