@@ -50,6 +50,38 @@ std::set<std::pair<Index, Index>> fromList(const NeighborList& list, const std::
 
 }  // namespace
 
+// Any number of threads, sorting fresh or re-sorting moved particles, gives the one stable
+// order.
+TEST(CellSort, GivesTheSameOrderForAnyThreadCount) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-0.05f, 1.05f);  // some outside the domain
+  const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(1, 1, 1), 0.05);
+  const Box domain{{0, 0, 0}, {1, 1, 1}};
+  std::vector<Vec3> x(20000);
+  for (Vec3& p : x) p = {u(rng), u(rng) * u(rng), u(rng)};  // uneven: more particles low down
+  CellSort one, two, three;
+  for (int round = 0; round < 2; ++round) {
+    if (round == 1)
+      for (Vec3& p : x) p.y = Real(1) - p.y;
+    const Vec3Columns c(x);
+    one.sort(ExecutionPolicy{1}, grid, domain, c.view());
+    two.sort(ExecutionPolicy{2}, grid, domain, c.view());
+    three.sort(ExecutionPolicy{3}, grid, domain, c.view());
+    ASSERT_TRUE(std::ranges::equal(one.order(), two.order()));
+    ASSERT_TRUE(std::ranges::equal(one.order(), three.order()));
+    ASSERT_TRUE(std::ranges::equal(one.cellStart(), two.cellStart()));
+    ASSERT_TRUE(std::ranges::equal(one.cellStart(), three.cellStart()));
+    for (Index i = 0; i < one.order().size(); ++i) {
+      const Index c0 = grid.cellIndex(x[one.order()[i]]);
+      ASSERT_GE(i, one.cellStart()[c0]);
+      ASSERT_LT(i, one.cellStart()[c0 + 1]);
+      if (i > 0 && grid.cellIndex(x[one.order()[i - 1]]) == c0) {
+        ASSERT_LT(one.order()[i - 1], one.order()[i]);
+      }
+    }
+  }
+}
+
 TEST(CellSort, OrdersByCellStablyAndRemovesParticlesOutsideTheDomain) {
   const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(1, 1, 1), 0.25);
   const Box domain{{0, 0, 0}, {1, 1, 1}};

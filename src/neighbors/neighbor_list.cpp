@@ -156,7 +156,6 @@ void NeighborList::build(const ExecutionPolicy& policy, const UniformGrid& grid,
     end_[i] = hasTargets(xi) ? countWithin(grid, h2, xi, targets, cs) - self : 0;
   });
   Index total = 0;
-  pairs_ = 0;
   segments_.clear();
   for (Index i = 0; i < n; ++i) {
     if (i % kBlock == 0) {
@@ -165,7 +164,6 @@ void NeighborList::build(const ExecutionPolicy& policy, const UniformGrid& grid,
     }
     start_[i] = total;
     total += end_[i];
-    pairs_ += end_[i];
     end_[i] = total;
   }
   segments_.push_back(n);
@@ -462,8 +460,6 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
   segments_[groups] = n;
   used_ = total;
   std::fill_n(indices_.data() + used_, kSlack, Index(0));
-  pairs_ = 0;
-  for (Index i = 0; i < n; ++i) pairs_ += end_[i] - start_[i];
 }
 
 }  // namespace mixsph

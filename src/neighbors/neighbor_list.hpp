@@ -57,7 +57,11 @@ class NeighborList {
   std::span<const Index> segments() const { return segments_; }
   // The number of (i, j) pairs, and the storage entries in use, gaps included (per-pair
   // data kept alongside the lists is indexed by storage position).
-  Index pairCount() const { return pairs_; }
+  Index pairCount() const {  // O(n): for reports and tests
+    Index pairs = 0;
+    for (Index i = 0; i < size(); ++i) pairs += count(i);
+    return pairs;
+  }
   Index storageUsed() const { return used_; }
   std::size_t allocatedBytes() const {
     return (start_.capacity() + end_.capacity() + segments_.capacity() + indices_.capacity() + groupUsed_.capacity() +
@@ -74,7 +78,7 @@ class NeighborList {
 
   std::vector<Index> start_, end_, segments_;
   std::vector<Index> indices_ = std::vector<Index>(kSlack, 0);
-  Index pairs_ = 0, used_ = 0;
+  Index used_ = 0;
   // buildSorted's groups of cells: entries and queries of each the last time, this time's
   // regions, and those of the groups filled again.
   std::vector<Index> groupUsed_, groupQueries_, groupRegion_, redoBegin_;
