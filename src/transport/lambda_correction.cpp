@@ -44,7 +44,8 @@ bool correctPrediction(const NeighborList& neighbors, Index i, Index phases, Rea
 
 std::size_t LambdaCorrection::allocatedBytes() const {
   return (lambda_.capacity() + lambdaBefore_.capacity()) * sizeof(Real) + fluxes_.capacity() * sizeof(KeptFlux) +
-         negative_.capacity() + updated_.capacity();
+         negative_.capacity() + updated_.capacity() + marked_.capacity() +
+         (negativeList_.capacity() + dirtyList_.capacity()) * sizeof(Index);
 }
 
 void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
@@ -57,6 +58,7 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
   lambdaBefore_.assign(n, Real(1));
   negative_.resize(n);
   updated_.assign(n, 0);
+  marked_.assign(n, 0);
   const std::size_t slots = pairFluxSlots(neighbors) * D;
   growDiscarding(fluxes_, slots, 32);
 
@@ -67,17 +69,24 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
           in, kernel, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K], fluxes_.data());
     });
   });
-  auto negatives = [&] { return Index(std::count(negative_.begin(), negative_.end(), std::uint8_t(1))); };
-  Index negativeCount = negatives();
-  report.correctedParticles = negativeCount;
+  // The negative particles, in increasing order (the same for any thread count).
+  auto collectNegatives = [&] {
+    negativeList_.clear();
+    for (Index i = 0; i < n; ++i)
+      if (negative_[i]) negativeList_.push_back(i);
+  };
+  collectNegatives();
+  report.correctedParticles = Index(negativeList_.size());
 
   const Real* lambda = lambda_.data();
   const Real* before = lambdaBefore_.data();
   const Real dt = in.dt;
-  for (report.iterations = 0; int(report.iterations) < maxIterations_ && negativeCount > 0; ++report.iterations) {
+  for (report.iterations = 0; int(report.iterations) < maxIterations_ && !negativeList_.empty();
+       ++report.iterations) {
+    const Index negatives = Index(negativeList_.size());
     // Eq. 21 on the particles that went negative; Delta alpha = alpha~ - alpha^n.
-    forEachParticle(policy, n, [&](Index i) {
-      if (!negative_[i]) return;
+    forEachParticle(policy, negatives, [&](Index t) {
+      const Index i = negativeList_[t];
       const Real* a = &in.alpha[std::size_t(i) * K];
       const Real* pred = &alphaNext[std::size_t(i) * K];
       Real factor = Real(1);
@@ -86,29 +95,52 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
       lambda_[i] *= factor;
       updated_[i] = 1;
     });
-    // The particles whose predictions change are the updated ones and their neighbours: each
-    // particle looks at its own neighbours' flags (gather form, in parallel), and re-predicts
-    // with the kept fluxes if one was updated: alpha~_i += dt sum_j (lambda_ij' - lambda_ij) T_ij.
+    // The particles whose predictions change are the updated ones and their neighbours; they
+    // are re-predicted with the kept fluxes: alpha~_i += dt sum_j (lambda_ij' - lambda_ij) T_ij.
     // A particle that is not re-predicted keeps its sign, which was non-negative: a negative
     // one was updated.
+    auto repredict = [&](auto KC, Index i) {
+      negative_[i] =
+          correctPrediction<decltype(KC)::value>(neighbors, i, K, dt, lambda, before, fluxes_.data(),
+                                                 &alphaNext[std::size_t(i) * K]);
+    };
     const std::uint8_t* updated = updated_.data();
-    dispatchPhaseCount(K, [&](auto KC) {
-      forEachParticle(policy, n, [&](Index i) {
-        bool changed = updated[i] != 0;
-        if (!changed)
-          for (Index j : neighbors[i]) changed |= updated[j] != 0;
-        if (changed)
-          negative_[i] = correctPrediction<KC>(neighbors, i, K, dt, lambda, before, fluxes_.data(),
-                                               &alphaNext[std::size_t(i) * K]);
+    if (std::size_t(negatives) * 64 < std::size_t(n)) {
+      // Few updated (the usual case outside splashes): they and their neighbours are listed
+      // serially, in order, and only they are visited.
+      dirtyList_.clear();
+      auto mark = [&](Index j) {
+        if (!marked_[j]) {
+          marked_[j] = 1;
+          dirtyList_.push_back(j);
+        }
+      };
+      for (Index i : negativeList_) {
+        mark(i);
+        for (Index j : neighbors[i]) mark(j);
+      }
+      dispatchPhaseCount(K, [&](auto KC) {
+        forEachParticle(policy, Index(dirtyList_.size()), [&](Index t) { repredict(KC, dirtyList_[t]); });
       });
-    });
+      for (Index i : dirtyList_) marked_[i] = 0;
+    } else {
+      // Many: every particle looks at its own neighbours' flags (gather form, in parallel).
+      dispatchPhaseCount(K, [&](auto KC) {
+        forEachParticle(policy, n, [&](Index i) {
+          bool changed = updated[i] != 0;
+          if (!changed)
+            for (Index j : neighbors[i]) changed |= updated[j] != 0;
+          if (changed) repredict(KC, i);
+        });
+      });
+    }
     // The lambdas of this round become the reference of the next.
-    forEachParticle(policy, n, [&](Index i) {
-      if (!updated_[i]) return;
+    forEachParticle(policy, negatives, [&](Index t) {
+      const Index i = negativeList_[t];
       lambdaBefore_[i] = lambda_[i];
       updated_[i] = 0;
     });
-    negativeCount = negatives();
+    collectNegatives();
   }
 }
 

@@ -40,8 +40,10 @@ class LambdaCorrection final : public TransportScheme {
   int maxIterations_;
   std::vector<Real> lambda_, lambdaBefore_;
   std::vector<KeptFlux> fluxes_;
-  // Per particle: whether a fraction is negative, and whether lambda was updated this round.
-  std::vector<std::uint8_t> negative_, updated_;
+  // Per particle: whether a fraction is negative, whether lambda was updated this round, and
+  // whether it is listed for re-prediction; the negative and the listed particles.
+  std::vector<std::uint8_t> negative_, updated_, marked_;
+  std::vector<Index> negativeList_, dirtyList_;
 };
 
 }  // namespace mixsph
