@@ -1,4 +1,4 @@
-// Neighbour search: the cell sort and the CSR lists against brute force.
+// Neighbour search: the cell sort and the lists against brute force; the buffers they grow.
 
 #include <gtest/gtest.h>
 
@@ -6,6 +6,7 @@
 #include <random>
 #include <set>
 
+#include "core/storage.hpp"
 #include "neighbors/cell_sort.hpp"
 #include "neighbors/neighbor_list.hpp"
 
@@ -278,4 +279,21 @@ TEST(NeighborList, SortedRebuildsStayExactAsTheParticlesMove) {
     }
     EXPECT_EQ(list.pairCount(), pairs);
   }
+}
+
+// The per-step buffers grow to what is asked plus the stated spare, not by doubling, and a
+// growth that keeps the contents keeps them.
+TEST(Storage, GrowsToTheRequestWithItsSpareOnly) {
+  std::vector<Index> v;
+  growDiscarding(v, 1000);
+  EXPECT_EQ(v.size(), 1125u);
+  EXPECT_EQ(v.capacity(), 1125u);
+  growDiscarding(v, 1100);  // fits: nothing happens
+  EXPECT_EQ(v.capacity(), 1125u);
+  growDiscarding(v, 3200, 32);
+  EXPECT_EQ(v.capacity(), 3300u);
+  for (Index i = 0; i < 3300; ++i) v[i] = i;
+  growKeeping(v, 4000);
+  EXPECT_EQ(v.capacity(), 4500u);
+  for (Index i = 0; i < 3300; ++i) ASSERT_EQ(v[i], i);
 }
