@@ -61,6 +61,13 @@ double volumeAbove(const MixtureSolver& s, Index k, double y) {
   return above / total;
 }
 
+double rmsSpeed(const MixtureSolver& s) {
+  const auto u = s.store().get(s.fields().u);
+  double sum = 0;
+  for (Index i = 0; i < s.particleCount(); ++i) sum += double(squaredNorm(u[i]));
+  return std::sqrt(sum / double(s.particleCount()));
+}
+
 double medianHeight(const MixtureSolver& s) {
   const auto x = s.store().get(s.fields().x);
   std::vector<Real> y(x.y, x.y + x.size());
@@ -78,8 +85,12 @@ TEST_P(TankAtRest, StaysAtRest) {
   const Extremes e = runAndWatch(sim);
   // WCSPH settles from the lattice start (the lattice rearranges, a few particles rattle in
   // the corners): speeds decay, densities stay within 0.5%.
+  // The fluid as a whole is still: root-mean-square speed 0.010-0.014 m/s at the end in the
+  // native and the portable builds. The fastest single particle is the noisiest measure
+  // (0.04-0.11 m/s across builds); it must only not have been flung out.
   EXPECT_LT(e.maxSpeedLateHalf, 0.35);
-  EXPECT_LT(e.maxSpeedEnd, 0.1);
+  EXPECT_LT(rmsSpeed(sim.solver()), 0.03);
+  EXPECT_LT(e.maxSpeedEnd, 0.2);
   EXPECT_LT(e.maxDensityError, 0.005);
   EXPECT_LT(e.maxAbsMeanDensityError, 0.03);
   const MixtureDiagnostics d = diagnose(sim.solver());
