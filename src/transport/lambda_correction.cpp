@@ -57,8 +57,11 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
   lambda_.assign(n, Real(1));
   lambdaBefore_.assign(n, Real(1));
   negative_.resize(n);
-  updated_.assign(n, 0);
-  marked_.assign(n, 0);
+  // Both flags are cleared again after every use: they need zeroing only when n changes.
+  if (updated_.size() != n) {
+    updated_.assign(n, 0);
+    marked_.assign(n, 0);
+  }
   const std::size_t slots = pairFluxSlots(neighbors) * D;
   growDiscarding(fluxes_, slots, 32);
 
