@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <random>
 #include <set>
 
 #include "core/storage.hpp"
 #include "neighbors/cell_sort.hpp"
+#include "neighbors/neighbor_lanes.hpp"
 #include "neighbors/neighbor_list.hpp"
 
 using namespace mixsph;
@@ -175,33 +178,90 @@ TEST(NeighborList, QueriesAgainstADifferentSet) {
   }
 }
 
-TEST(NeighborList, VectorisedAndPortableRangeScansAgree) {
+// The hits of a scan, decoded from either encoding.
+std::vector<Index> decodeHits(const std::vector<NeighborList::Entry>& out, Index hits, Index base, bool wide) {
+  std::vector<Index> j(hits);
+  for (Index k = 0; k < hits; ++k) {
+    if (wide)
+      std::memcpy(&j[k], out.data() + 2 * k, sizeof(Index));
+    else
+      j[k] = base + out[k];
+  }
+  return j;
+}
+
+TEST(NeighborList, VectorisedAndPortableScansAgreeInBothEncodings) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(0.f, 0.05f);
   std::vector<Vec3> pts(300);
   for (Vec3& p : pts) p = {u(rng), u(rng), u(rng)};
   const Vec3Columns t(pts);
-  std::vector<Index> a(400), b(400);
-  for (Index begin : {0u, 3u, 17u}) {
-    for (Index end : {begin, begin + 1, begin + 15, begin + 16, begin + 33, Index(300)}) {
-      const Index skip = begin + 5;
-      const Index na = appendWithin(t.view(), begin, end, pts[10], Real(0.02 * 0.02), skip, a.data());
-      const Index nb = appendWithinPortable(t.view(), begin, end, pts[10], Real(0.02 * 0.02), skip, b.data());
-      ASSERT_EQ(na, nb) << begin << ".." << end;
-      for (Index k = 0; k < na; ++k) EXPECT_EQ(a[k], b[k]);
+  CandidateBuffer buf;  // the same points as buffered candidates, with indices far apart
+  for (Index k = 0; k < 300; ++k) {
+    buf.x[k] = pts[k].x;
+    buf.y[k] = pts[k].y;
+    buf.z[k] = pts[k].z;
+    buf.index[k] = 100000 + 1000 * k;
+  }
+  buf.count = 300;
+  std::vector<NeighborList::Entry> a(800), b(800);
+  const Real h2 = Real(0.02 * 0.02);
+  for (const bool wide : {false, true}) {
+    for (Index begin : {0u, 3u, 17u}) {
+      for (Index end : {begin, begin + 1, begin + 15, begin + 16, begin + 33, Index(300)}) {
+        const Index skip = begin + 5;
+        const Index base = wide ? 0 : begin;
+        const Index na = appendWithin(t.view(), begin, end, pts[10], h2, skip, {a.data(), base, wide});
+        const Index nb = appendWithinPortable(t.view(), begin, end, pts[10], h2, skip, {b.data(), base, wide});
+        ASSERT_EQ(na, nb) << begin << ".." << end;
+        const std::vector<Index> hits = decodeHits(a, na, base, wide);
+        EXPECT_EQ(hits, decodeHits(b, nb, base, wide));
+        std::vector<Index> expected;
+        for (Index j = begin; j < end; ++j)
+          if (j != skip && squaredNorm(pts[10] - pts[j]) < h2) expected.push_back(j);
+        EXPECT_EQ(hits, expected);
+        if (!wide) continue;  // buffered candidates span more than 16 bits: wide only
+        const Index ca = appendWithin(buf, begin, end, pts[10], h2, 100000 + 1000 * skip, {a.data(), 0, true});
+        const Index cb = appendWithinPortable(buf, begin, end, pts[10], h2, 100000 + 1000 * skip, {b.data(), 0, true});
+        ASSERT_EQ(ca, Index(expected.size()));
+        ASSERT_EQ(cb, ca);
+        const std::vector<Index> ha = decodeHits(a, ca, 0, true), hb = decodeHits(b, cb, 0, true);
+        for (Index k = 0; k < ca; ++k) {
+          EXPECT_EQ(ha[k], 100000 + 1000 * expected[k]);
+          EXPECT_EQ(hb[k], ha[k]);
+        }
+      }
     }
   }
 }
 
-TEST(NeighborList, IsPaddedWithValidIndicesAfterTheLastList) {
+// The vectorised loops see every list, and past its end padding lanes of weight 0 whose
+// index is valid.
+void expectLanesMatchLists(const NeighborList& list, Index targets) {
+  for (Index i = 0; i < list.size(); ++i) {
+    std::vector<Index> real;
+    Index padding = 0;
+    forEachNeighborLane(list, i, [&](int, Index j, Real w) {
+      ASSERT_LT(j, targets);
+      if (w == Real(1))
+        real.push_back(j);
+      else
+        ++padding;
+    });
+    ASSERT_TRUE(std::ranges::equal(real, list[i])) << "particle " << i;
+    ASSERT_EQ((real.size() + padding) % kLanes, 0u);
+    ASSERT_LT(padding, Index(kLanes));
+  }
+}
+
+TEST(NeighborList, VectorisedLoopsPadTheLastGroupWithValidIndices) {
   const std::vector<Vec3> pts{{0.f, 0.f, 0.f}, {0.01f, 0.f, 0.f}, {0.5f, 0.5f, 0.5f}};
   const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(1, 1, 1), 0.1);
   const SortedSet s = sortByCell(grid, Box{{0, 0, 0}, {1, 1, 1}}, pts);
   NeighborList list;
   list.build({}, grid, Real(0.1), s.x.view(), s.x.view(), s.cellStart, true);
   ASSERT_EQ(list.pairCount(), 2u);
-  const Index last = list.first(list.size() - 1) + list.count(list.size() - 1);
-  for (int k = 0; k < NeighborList::kPadding; ++k) EXPECT_LT(list.rawIndices()[last + k], s.x.size());
+  expectLanesMatchLists(list, s.x.size());
 }
 
 TEST(NeighborList, SortedBuildEqualsBruteForceIncludingOverfullNeighbourhoods) {
@@ -274,10 +334,52 @@ TEST(NeighborList, SortedRebuildsStayExactAsTheParticlesMove) {
     for (Index i = 0; i < list.size(); ++i) {
       pairs += list.count(i);
       ASSERT_TRUE(std::ranges::equal(list[i], two[i])) << "round " << round << ", particle " << i;
-      for (int k = 0; k < NeighborList::kPadding; ++k)
-        ASSERT_LT(list.rawIndices()[list.first(i) + list.count(i) + k], s.x.size()) << "round " << round;
     }
     EXPECT_EQ(list.pairCount(), pairs);
+    expectLanesMatchLists(list, s.x.size());
+  }
+}
+
+// A thin, wide slab: a layer of cells holds some 33,000 particles, so the neighbourhoods of
+// the middle layer span more than 16 bits of index (wide lists) and those of the outer layers
+// do not. Both encodings must come out exact, from both builds, for any thread count and
+// through a rebuild.
+TEST(NeighborList, ListsSpanningMoreThanSixteenBitsAreWideAndExact) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> u(0.f, 1.8f), w(0.f, 0.03f);
+  const Real h = 0.01f;
+  const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(1.8, 1.8, 0.03), h);
+  const Box box{{0, 0, 0}, {1.8, 1.8, 0.03}};
+  std::vector<Vec3> x(100000);
+  for (Vec3& p : x) p = {u(rng), u(rng), w(rng)};
+  NeighborList sorted, two;
+  for (int round = 0; round < 2; ++round) {
+    if (round == 1)  // move every particle a little: the regions of the last build are reused
+      for (Vec3& p : x) p = {std::min(p.x * Real(1.01), Real(1.8)), p.y, p.z};
+    const SortedSet s = sortByCell(grid, box, x);
+    sorted.buildSorted({}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
+    two.buildSorted(ExecutionPolicy{2}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
+    NeighborList rows;
+    rows.build({}, grid, h, s.x.view(), s.x.view(), s.cellStart, true);
+    EXPECT_GT(sorted.wideCount(), 10000u) << "round " << round;
+    EXPECT_LT(sorted.wideCount(), sorted.size() - 10000u) << "round " << round;
+    EXPECT_GT(rows.wideCount(), 10000u);
+    for (Index i = 0; i < sorted.size(); ++i) {
+      ASSERT_TRUE(std::ranges::equal(sorted[i], rows[i])) << "round " << round << ", particle " << i;
+      ASSERT_TRUE(std::ranges::equal(sorted[i], two[i])) << "round " << round << ", particle " << i;
+    }
+    expectLanesMatchLists(sorted, s.x.size());
+    expectLanesMatchLists(rows, s.x.size());
+    // Against all targets, for some particles of each kind (pairs within rounding of h aside).
+    for (Index i = 0; i < s.x.size(); i += 499) {
+      const std::set<Index> found(sorted[i].begin(), sorted[i].end());
+      for (Index j = 0; j < s.x.size(); ++j) {
+        const Real r2 = squaredNorm(s.x[i] - s.x[j]);
+        if (j == i || std::abs(r2 - h * h) < Real(1e-5) * h * h) continue;
+        ASSERT_EQ(found.count(j), r2 < h * h ? 1u : 0u) << "particle " << i << ", neighbour " << j;
+      }
+    }
+    EXPECT_GT(sorted.pairCount(), 300000u);
   }
 }
 

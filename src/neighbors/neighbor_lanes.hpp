@@ -6,34 +6,92 @@
 // into per-lane arrays, summed at the end by laneSum(): a fixed order, the same for any
 // thread count.
 //
-// Bodies must stay finite for any pair of particles, j == i included (padding may repeat
-// i): the kernels and regularised denominators used here are.
+// Bodies must stay finite for any pair of particles, j == i included (padding lanes take the
+// list's base, which may be i): the kernels and regularised denominators used here are.
 
 #include <algorithm>
+#include <cstring>
 #include <type_traits>
 
 #include "core/parallel.hpp"
 #include "core/vec3.hpp"
 #include "neighbors/neighbor_list.hpp"
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 namespace mixsph {
 
 inline constexpr int kLanes = NeighborList::kPadding;
+
+namespace detail {
+
+// Decodes `size` entries of a list into js, and fills js up to the next multiple of kLanes
+// with the list's base. Entries are loaded whole groups at a time (the storage has room past
+// every list); only the last group's are masked.
+inline void decodeEntries(const NeighborList::Entry* e, bool wide, Index base, Index size, Index* js) {
+#if defined(__AVX2__)
+  static_assert(kLanes == 8);
+  const __m256i vbase = _mm256_set1_epi32(int(base));
+  const Index full = size & ~Index(kLanes - 1);
+  auto narrow = [&](Index g) {
+    return _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(e + g)));
+  };
+  auto whole = [&](Index g) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(e + 2 * g)); };
+  auto store = [&](Index g, __m256i j) { _mm256_store_si256(reinterpret_cast<__m256i*>(js + g), j); };
+  if (!wide) {
+    for (Index g = 0; g < full; g += kLanes) store(g, _mm256_add_epi32(vbase, narrow(g)));
+  } else {
+    for (Index g = 0; g < full; g += kLanes) store(g, whole(g));
+  }
+  if (full == size) return;
+  const __m256i real =
+      _mm256_cmpgt_epi32(_mm256_set1_epi32(int(size - full)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  if (!wide)
+    store(full, _mm256_add_epi32(vbase, _mm256_and_si256(real, narrow(full))));
+  else
+    store(full, _mm256_blendv_epi8(vbase, whole(full), real));
+#else
+  const Index padded = (size + kLanes - 1) / kLanes * kLanes;
+  for (Index k = 0; k < padded; ++k) {
+    Index j = base;
+    if (k < size) {
+      if (wide)
+        std::memcpy(&j, e + 2 * std::size_t(k), sizeof j);
+      else
+        j = base + Index(e[k]);
+    }
+    js[k] = j;
+  }
+#endif
+}
+
+}  // namespace detail
 
 // body(t, j, w), or body(t, j, w, slot) with slot the neighbour's position in i's list (for
 // per-pair data stored alongside the list; padding lanes get slots past the list's end).
 template <class Body>
 inline void forEachNeighborLane(const NeighborList& list, Index i, Body&& body) {
-  const Index begin = list.first(i), n = list.count(i);
-  const Index* nb = list.rawIndices() + begin;
-  for (Index base = 0; base < n; base += kLanes) {
-    const int m = int(std::min<Index>(kLanes, n - base));
-    const Index* group = nb + base;
+  const Index n = list.count(i), base = list.base(i);
+  const bool wide = list.wide(i);
+  const NeighborList::Entry* nb = list.rawEntries() + list.first(i);
+  // The list is decoded a chunk at a time into indices, which the body's loop then reads as
+  // it would a list of indices: decoded within that loop, the 16-bit entries would set the
+  // width of its vectors, and the indices would be extracted from them one by one.
+  constexpr Index kChunk = 8 * kLanes;
+  alignas(32) Index js[kChunk];
+  for (Index group = 0; group < n; group += kLanes) {
+    const Index offset = group % kChunk;
+    if (offset == 0)
+      detail::decodeEntries(nb + std::size_t(group) * (wide ? 2 : 1), wide, base, std::min(kChunk, n - group), js);
+    const int m = int(std::min<Index>(kLanes, n - group));
+    const Index* g = js + offset;
     for (int t = 0; t < kLanes; ++t) {
       if constexpr (std::is_invocable_v<Body&, int, Index, Real, std::size_t>)
-        body(t, group[t], t < m ? Real(1) : Real(0), std::size_t(base) + std::size_t(t));
+        body(t, g[t], t < m ? Real(1) : Real(0), std::size_t(group) + std::size_t(t));
       else
-        body(t, group[t], t < m ? Real(1) : Real(0));
+        body(t, g[t], t < m ? Real(1) : Real(0));
     }
   }
 }

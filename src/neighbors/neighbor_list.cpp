@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <stdexcept>
 
 #include "core/storage.hpp"
@@ -28,21 +29,72 @@ Index countWithin(const UniformGrid& grid, Real h2, const Vec3& xi, ConstVec3Arr
   return count;
 }
 
+// The targets of the rows around x's cell lie in [first row's begin, last row's end): the
+// rows are visited in increasing cell order.
+std::pair<Index, Index> rowSpan(const UniformGrid& grid, const Vec3& x, const Index* cellStart) {
+  Index begin = 0, end = 0;
+  bool firstRow = true;
+  grid.forEachNeighborRow(x, [&](Index c0, Index c1) {
+    if (firstRow) begin = cellStart[c0];
+    firstRow = false;
+    end = cellStart[c1 + 1];
+  });
+  return {begin, end};
+}
+
+
+using Entry = NeighborList::Entry;
+
+// The scan's output after `hits` more.
+EntryOut advanced(const EntryOut& o, Index hits) {
+  return {o.out + std::size_t(hits) * (o.wide ? 2 : 1), o.base, o.wide};
+}
+
+// Calls scan(put) with put(m, j) writing hit m, j, in o's encoding (hoisted out of the loop).
+template <class Scan>
+Index withEncoding(const EntryOut& o, Scan&& scan) {
+  if (o.wide)
+    return scan([&](Index m, Index j) { std::memcpy(o.out + 2 * std::size_t(m), &j, sizeof j); });
+  return scan([&](Index m, Index j) { o.out[m] = Entry(j - o.base); });
+}
+
+#if defined(__AVX512F__) && !defined(MIXSPH_DOUBLE)
+// Writes the hits of `index` compressed to the front, as o's entries from hit m on: a whole
+// register (16 indices) is stored, the caller leaves room.
+[[gnu::always_inline]] inline void storeHits(const EntryOut& o, Index m, __mmask16 hit, __m512i index) {
+  const __m512i kept = _mm512_maskz_compress_epi32(hit, index);
+  if (o.wide) {
+    _mm512_storeu_si512(static_cast<void*>(o.out + 2 * std::size_t(m)), kept);
+  } else {
+    // (The unmasked form's undefined pass-through trips GCC 12's -Wmaybe-uninitialized.)
+    const __m256i narrow =
+        _mm512_maskz_cvtepi32_epi16(__mmask16(0xFFFF), _mm512_sub_epi32(kept, _mm512_set1_epi32(int(o.base))));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(o.out + m), narrow);
+  }
+}
+#endif
+
 }  // namespace
 
 Index appendWithinPortable(ConstVec3ArrayView t, Index begin, Index end, const Vec3& x, Real h2, Index skip,
-                           Index* out) {
+                           EntryOut out) {
   // Branch-free: every candidate is written, the cursor advances on a hit.
-  Index m = 0;
-  for (Index j = begin; j < end; ++j) {
-    const Real dx = x.x - t.x[j], dy = x.y - t.y[j], dz = x.z - t.z[j];
-    out[m] = j;
-    m += (dx * dx + dy * dy + dz * dz < h2) & (j != skip) ? 1 : 0;
-  }
-  return m;
+  return withEncoding(out, [&](auto&& put) {
+    Index m = 0;
+    for (Index j = begin; j < end; ++j) {
+      const Real dx = x.x - t.x[j], dy = x.y - t.y[j], dz = x.z - t.z[j];
+      put(m, j);
+      m += (dx * dx + dy * dy + dz * dz < h2) & (j != skip) ? 1 : 0;
+    }
+    return m;
+  });
 }
 
-Index appendWithin(ConstVec3ArrayView t, Index begin, Index end, const Vec3& x, Real h2, Index skip, Index* out) {
+namespace {
+
+// The scans' bodies, inlined into the builds (the public functions below call them too).
+[[gnu::always_inline]] inline Index scanRange(ConstVec3ArrayView t, Index begin, Index end, const Vec3& x, Real h2,
+                                              Index skip, EntryOut out) {
 #if defined(__AVX512F__) && !defined(MIXSPH_DOUBLE)
   // Sixteen candidates at a time: compare, compress the hits into a register, store them
   // whole (the caller leaves room) and advance by their count.
@@ -60,13 +112,19 @@ Index appendWithin(ConstVec3ArrayView t, Index begin, Index end, const Vec3& x, 
     const __m512 d2 = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)), _mm512_mul_ps(dz, dz));
     const __m512i index = _mm512_add_epi32(_mm512_set1_epi32(int(j)), lane);
     const __mmask16 hit = _mm512_mask_cmp_ps_mask(valid, d2, limit, _CMP_LT_OQ) & _mm512_cmpneq_epi32_mask(index, self);
-    _mm512_storeu_si512(static_cast<void*>(out + m), _mm512_maskz_compress_epi32(hit, index));
+    storeHits(out, m, hit, index);
     m += Index(__builtin_popcount(unsigned(hit)));
   }
   return m;
 #else
   return appendWithinPortable(t, begin, end, x, h2, skip, out);
 #endif
+}
+
+}  // namespace
+
+Index appendWithin(ConstVec3ArrayView t, Index begin, Index end, const Vec3& x, Real h2, Index skip, EntryOut out) {
+  return scanRange(t, begin, end, x, h2, skip, out);
 }
 
 Index countWithin(const CandidateBuffer& c, const Vec3& x, Real h2, Index skip) {
@@ -79,17 +137,22 @@ Index countWithin(const CandidateBuffer& c, const Vec3& x, Real h2, Index skip) 
 }
 
 Index appendWithinPortable(const CandidateBuffer& c, Index begin, Index end, const Vec3& x, Real h2, Index skip,
-                           Index* out) {
-  Index m = 0;
-  for (Index t = begin; t < end; ++t) {
-    const Real dx = x.x - c.x[t], dy = x.y - c.y[t], dz = x.z - c.z[t];
-    out[m] = c.index[t];
-    m += (dx * dx + dy * dy + dz * dz < h2) & (c.index[t] != skip) ? 1 : 0;
-  }
-  return m;
+                           EntryOut out) {
+  return withEncoding(out, [&](auto&& put) {
+    Index m = 0;
+    for (Index t = begin; t < end; ++t) {
+      const Real dx = x.x - c.x[t], dy = x.y - c.y[t], dz = x.z - c.z[t];
+      put(m, c.index[t]);
+      m += (dx * dx + dy * dy + dz * dz < h2) & (c.index[t] != skip) ? 1 : 0;
+    }
+    return m;
+  });
 }
 
-Index appendWithin(const CandidateBuffer& c, Index begin, Index end, const Vec3& x, Real h2, Index skip, Index* out) {
+namespace {
+
+[[gnu::always_inline]] inline Index scanBuffer(const CandidateBuffer& c, Index begin, Index end, const Vec3& x,
+                                               Real h2, Index skip, EntryOut out) {
 #if defined(__AVX512F__) && !defined(MIXSPH_DOUBLE)
   const __m512 px = _mm512_set1_ps(x.x), py = _mm512_set1_ps(x.y), pz = _mm512_set1_ps(x.z);
   const __m512 limit = _mm512_set1_ps(h2);
@@ -104,13 +167,20 @@ Index appendWithin(const CandidateBuffer& c, Index begin, Index end, const Vec3&
     const __m512 d2 = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)), _mm512_mul_ps(dz, dz));
     const __m512i index = _mm512_loadu_si512(static_cast<const void*>(c.index + t));
     const __mmask16 hit = _mm512_mask_cmp_ps_mask(valid, d2, limit, _CMP_LT_OQ) & _mm512_cmpneq_epi32_mask(index, self);
-    _mm512_storeu_si512(static_cast<void*>(out + m), _mm512_maskz_compress_epi32(hit, index));
+    storeHits(out, m, hit, index);
     m += Index(__builtin_popcount(unsigned(hit)));
   }
   return m;
 #else
   return appendWithinPortable(c, begin, end, x, h2, skip, out);
 #endif
+}
+
+}  // namespace
+
+Index appendWithin(const CandidateBuffer& c, Index begin, Index end, const Vec3& x, Real h2, Index skip,
+                   EntryOut out) {
+  return scanBuffer(c, begin, end, x, h2, skip, out);
 }
 
 std::vector<std::uint8_t> targetsNearCells(const UniformGrid& grid, std::span<const Index> targetCellStart) {
@@ -131,28 +201,55 @@ std::vector<std::uint8_t> targetsNearCells(const UniformGrid& grid, std::span<co
 
 void NeighborList::reserve(std::size_t entries, bool keep) {
   if (keep)
-    growKeeping(indices_, entries);
+    growKeeping(entries_, entries);
   else
-    growDiscarding(indices_, entries);
+    growDiscarding(entries_, entries);
 }
+
+namespace {
+
+// The base word of lists drawn from the targets [begin, end): narrow if they fit 16 bits.
+constexpr Index kWide = Index(1) << 31;
+Index baseWord(Index begin, Index end) {
+  return end - begin > NeighborList::kNarrowSpan ? (begin | kWide) : begin;
+}
+// Storage entries of a list of `count` neighbours.
+Index entriesOf(Index count, Index baseWord) {
+  return (baseWord & kWide) ? 2 * count : count;
+}
+// The base word of the lists drawn from the rows around x's cell.
+Index rowWord(const UniformGrid& grid, const Vec3& x, const Index* cellStart) {
+  const auto [begin, end] = rowSpan(grid, x, cellStart);
+  return baseWord(begin, end);
+}
+void checkTargetCount(ConstVec3ArrayView targets) {
+  if (targets.size() >= kWide) throw std::length_error("neighbour search: more than 2^31 target particles");
+}
+
+}  // namespace
 
 void NeighborList::build(const ExecutionPolicy& policy, const UniformGrid& grid, Real h, ConstVec3ArrayView query,
                          ConstVec3ArrayView targets, std::span<const Index> targetCellStart, bool excludeSelf,
                          std::span<const std::uint8_t> cellsNearTargets) {
+  static_assert(kWideBit == kWide);
+  checkTargetCount(targets);
   const Index n = query.size();
   const Real h2 = h * h;
   const Index* cs = targetCellStart.data();
   const bool filter = !cellsNearTargets.empty();
   auto hasTargets = [&](const Vec3& x) { return !filter || cellsNearTargets[grid.cellIndex(x)] != 0; };
   start_.resize(n);
-  end_.resize(n);
+  count_.resize(n);
+  base_.resize(n);
   const Index self = excludeSelf ? 1 : 0;
-  // Counts first (kept in end_), then one contiguous run per particle; each block of
-  // particles is a segment, with kSlack free entries after it.
+  // Counts first, then one contiguous run per particle; each block of particles is a
+  // segment, with kSlack free entries after it.
   constexpr Index kBlock = 512, kScan = 16;
   forEachParticle(policy, n, [&](Index i) {
     const Vec3 xi = query[i];
-    end_[i] = hasTargets(xi) ? countWithin(grid, h2, xi, targets, cs) - self : 0;
+    const bool near = hasTargets(xi);
+    count_[i] = near ? countWithin(grid, h2, xi, targets, cs) - self : 0;
+    base_[i] = near ? rowWord(grid, xi, cs) : 0;
   });
   Index total = 0;
   segments_.clear();
@@ -162,37 +259,38 @@ void NeighborList::build(const ExecutionPolicy& policy, const UniformGrid& grid,
       if (i > 0) total += kSlack;
     }
     start_[i] = total;
-    total += end_[i];
-    end_[i] = total;
+    total += entriesOf(count_[i], base_[i]);
   }
   segments_.push_back(n);
   used_ = total;
   reserve(std::size_t(total) + kSlack, false);
 
-  // Candidates are scanned 16 at a time; a scan may write up to 16 entries past the hits it
+  // Candidates are scanned 16 at a time; a scan may write up to 16 indices past the hits it
   // keeps. Within a block, particles are filled in order, so what runs past particle i's list
   // is overwritten by the particles after it, and what runs past the block's last list stays
-  // in the free entries after it (valid indices: zeros, or candidates the scan wrote).
-  for (Index s = 1; s < Index(segments_.size()); ++s)
-    std::fill_n(indices_.data() + end_[segments_[s] - 1], kSlack, Index(0));
+  // in the free entries after it.
+  for (Index s = 1; s < Index(segments_.size()); ++s) {
+    const Index last = segments_[s] - 1;
+    std::fill_n(entries_.data() + start_[last] + entriesOf(count_[last], base_[last]), kSlack, Entry(0));
+  }
   forEachBlock(
       policy, n,
       [&](Index begin, Index end, Index) {
         for (Index i = begin; i < end; ++i) {
-          if (end_[i] == start_[i]) continue;
+          if (count_[i] == 0) continue;
           const Vec3 xi = query[i];
-          Index* out = indices_.data() + start_[i];
+          const EntryOut out{entries_.data() + start_[i], base(i), wide(i)};
           const Index skip = excludeSelf ? i : ~Index(0);
           Index found = 0;
           grid.forEachNeighborRow(xi, [&](Index c0, Index c1) {
             const Index b = cs[c0], e = cs[c1 + 1];
             for (Index j0 = b; j0 < e; j0 += kScan)
-              found += appendWithin(targets, j0, std::min(e, j0 + kScan), xi, h2, skip, out + found);
+              found += scanRange(targets, j0, std::min(e, j0 + kScan), xi, h2, skip, advanced(out, found));
           });
         }
       },
       kBlock);
-  std::fill_n(indices_.data() + used_, kSlack, Index(0));
+  std::fill_n(entries_.data() + used_, kSlack, Entry(0));
 }
 
 namespace {
@@ -284,6 +382,7 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
                                std::span<const Index> queryCellStart, ConstVec3ArrayView targets,
                                std::span<const Index> targetCellStart, bool excludeSelf,
                                std::span<const std::uint8_t> cellsNearTargets) {
+  checkTargetCount(targets);
   const Index n = query.size();
   const Real h2 = h * h;
   const Index* qs = queryCellStart.data();
@@ -292,7 +391,8 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
   const Index cells = grid.cellCount();
   const bool filter = !cellsNearTargets.empty();
   start_.resize(n);
-  end_.resize(n);
+  count_.resize(n);
+  base_.resize(n);
   // Cells are handed out in groups; a group's queries are contiguous, and so is its region
   // of the storage.
   constexpr Index kGroup = 64, kScan = 16;
@@ -325,47 +425,57 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
   // they might not fit (nothing of the group is valid then).
   constexpr Index kOverflow = ~Index(0);
   auto fillGroup = [&](Index g, Index begin, Index limit, CandidateBuffer& buf) {
-    std::array<Index, CandidateBuffer::kCapacity + kScan> spare;
+    std::array<Entry, 2 * (CandidateBuffer::kCapacity + kScan)> spare;
     const auto [c0, c1] = cellsOf(g);
-    for (Index i = qs[c0]; i < qs[c1]; ++i) start_[i] = end_[i] = begin;  // cells without targets
+    for (Index i = qs[c0]; i < qs[c1]; ++i) {  // cells without targets
+      start_[i] = begin;
+      count_[i] = base_[i] = 0;
+    }
     Index cursor = begin;
     bool overflow = false;
     forEachCell(g, buf, [&](Index c, const CandidateBuffer* cand) {
+      // The lists drawn from the buffer share its span; those drawn from the rows have each
+      // their own.
+      const Index cellWord = cand && cand->count > 0 ? baseWord(cand->index[0], cand->index[cand->count - 1] + 1) : 0;
       for (Index i = qs[c]; i < qs[c + 1] && !overflow; ++i) {
         const Vec3 xi = query[i];
-        const Index bound = cand ? cand->count : rowCandidates(grid, xi, cs);
+        const Index word = cand ? cellWord : rowWord(grid, xi, cs);
+        const Index width = (word & kWide) ? 2 : 1;
+        const Index bound = (cand ? cand->count : rowCandidates(grid, xi, cs)) * width;
         // Near the region's end the scan writes into `spare` first, and its hits are copied
         // if they fit with the room the region keeps after its last list.
-        const bool direct = cursor + bound + kScan <= limit;
+        const bool direct = cursor + bound + kSlack <= limit;
         if (!direct && !cand) {
           overflow = true;
           return;
         }
-        Index* out = direct ? indices_.data() + cursor : spare.data();
+        const EntryOut out{direct ? entries_.data() + cursor : spare.data(), word & ~kWide, width == 2};
         const Index skip = excludeSelf ? i : ~Index(0);
         Index found = 0;
         if (cand) {
           for (Index j0 = 0; j0 < cand->count; j0 += kScan)
-            found += appendWithin(*cand, j0, std::min(cand->count, j0 + kScan), xi, h2, skip, out + found);
+            found += scanBuffer(*cand, j0, std::min(cand->count, j0 + kScan), xi, h2, skip, advanced(out, found));
           if (!direct) {
-            if (cursor + found + kSlack > limit) {
+            if (cursor + found * width + kSlack > limit) {
               overflow = true;
               return;
             }
-            std::copy_n(spare.data(), found, indices_.data() + cursor);
+            std::copy_n(spare.data(), found * width, entries_.data() + cursor);
           }
         } else {
           grid.forEachNeighborRow(xi, [&](Index r0, Index r1) {
             for (Index j0 = cs[r0]; j0 < cs[r1 + 1]; j0 += kScan)
-              found += appendWithin(targets, j0, std::min(cs[r1 + 1], j0 + kScan), xi, h2, skip, out + found);
+              found += scanRange(targets, j0, std::min(cs[r1 + 1], j0 + kScan), xi, h2, skip, advanced(out, found));
           });
         }
         start_[i] = cursor;
-        end_[i] = cursor += found;
+        count_[i] = found;
+        base_[i] = word;
+        cursor += found * width;
       }
     });
     if (overflow) return kOverflow;
-    std::fill_n(indices_.data() + cursor, kSlack, Index(0));  // valid indices after the last list
+    std::fill_n(entries_.data() + cursor, kSlack, Entry(0));  // the room after the last list
     return cursor - begin;
   };
 
@@ -409,12 +519,16 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
           for (Index r = r0; r < r1; ++r) {
             Index need = 0, widest = 0;
             forEachCell(redo[r], buf, [&](Index c, const CandidateBuffer* cand) {
+              const bool cellWide =
+                  cand && cand->count > 0 && (baseWord(cand->index[0], cand->index[cand->count - 1] + 1) & kWide);
               for (Index i = qs[c]; i < qs[c + 1]; ++i) {
                 const Index skip = excludeSelf ? i : ~Index(0);
-                need += cand ? countWithin(*cand, query[i], h2, skip)
-                             : countWithin(grid, h2, query[i], targets, cs) - (excludeSelf ? 1 : 0);
+                const Index width =
+                    (cand ? cellWide : (rowWord(grid, query[i], cs) & kWide) != 0) ? 2 : 1;
+                need += width * (cand ? countWithin(*cand, query[i], h2, skip)
+                                      : countWithin(grid, h2, query[i], targets, cs) - (excludeSelf ? 1 : 0));
                 // Scans of the rows (cells too full to buffer) need room for all their candidates.
-                if (!cand) widest = std::max(widest, rowCandidates(grid, query[i], cs) + kScan);
+                if (!cand) widest = std::max(widest, rowCandidates(grid, query[i], cs) * width);
               }
             });
             groupUsed_[redo[r]] = need + widest + kSlack;
@@ -427,7 +541,7 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
   };
   if (redoCount > 0) {
     Index extra = sizeRedoGroups();
-    if (std::size_t(total) + extra + kSlack > indices_.size()) {
+    if (std::size_t(total) + extra + kSlack > entries_.size()) {
       redoCount = 0;
       for (Index g = 0; g < groups; ++g)
         if (queriesOf(g) > 0) redo[redoCount++] = g;
@@ -458,7 +572,7 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
   for (Index g = 0; g < groups; ++g) segments_[g] = qs[cellsOf(g).first];
   segments_[groups] = n;
   used_ = total;
-  std::fill_n(indices_.data() + used_, kSlack, Index(0));
+  std::fill_n(entries_.data() + used_, kSlack, Entry(0));
 }
 
 }  // namespace mixsph

@@ -51,7 +51,7 @@ void checkClearOfWalls(const SampledScene& s, const Scene& scene, const std::vec
   for (Index i = 0; i < close.size(); ++i)
     if (!close[i].empty())
       throw InputError(where + ": " + schema::elementPath("fluid", blockOf[i]),
-                       "fluid starts inside " + schema::elementPath("walls", wallOf[close[i][0]]) +
+                       "fluid starts inside " + schema::elementPath("walls", wallOf[*close[i].begin()]) +
                            " (closer than half a particle spacing to its boundary particles)");
 }
 
