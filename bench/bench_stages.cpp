@@ -145,11 +145,36 @@ void BM_TransportNone(benchmark::State& state) {
   report(state, s.particleCount());
 }
 
+// Keep: the first prediction's fluxes kept for the corrections (the default), or evaluated again.
+template <bool Keep>
 void BM_TransportLambda(benchmark::State& state) {
   MixtureSolver& s = block(Index(state.range(0)));
   const TransportInputs in = transportInputs(s);
   std::vector<Real> next(in.alpha.size());
-  LambdaCorrection lambda(2);
+  LambdaCorrection lambda(2, Keep);
+  TransportReport r;
+  for (auto _ : state) lambda.predict(s.policy(), in, next, r);
+  report(state, s.particleCount());
+  state.counters["corrected"] = r.correctedParticles;
+}
+
+// The correction where a quarter of the particles would go negative (as in a splash: at 0.5 s
+// transport.json has a third): the block's drift replaced by one of random direction at
+// 60 m/s times alpha_0, which pushes the phases out of the particles they are scarce in.
+template <bool Keep>
+void BM_TransportLambdaSplash(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  TransportInputs in = transportInputs(s);
+  std::mt19937 rng(3);
+  std::normal_distribution<float> g;
+  std::vector<Vec3> drift(in.drift.size());
+  for (std::size_t i = 0; i < drift.size(); ++i) {
+    const Vec3 d(g(rng), g(rng), g(rng));
+    drift[i] = d * (Real(60) * in.alpha[2 * i] / norm(d));
+  }
+  in.drift = drift;
+  std::vector<Real> next(in.alpha.size());
+  LambdaCorrection lambda(2, Keep);
   TransportReport r;
   for (auto _ : state) lambda.predict(s.policy(), in, next, r);
   report(state, s.particleCount());
@@ -166,6 +191,9 @@ BENCHMARK(BM_NeighborList)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->
 BENCHMARK(BM_Density)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PairForces)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TransportNone)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_TransportLambda)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TransportLambda<true>)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TransportLambda<false>)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TransportLambdaSplash<true>)->Arg(k65K)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TransportLambdaSplash<false>)->Arg(k65K)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -216,16 +216,22 @@ double negativeMass(const std::vector<Real>& a) {
 TEST(PhaseTransport, LambdaCorrectionMatchesAlgorithmTwoWrittenOutPlainly) {
   Block b = stressedBlock();
   const TransportInputs in = b.inputs(Real(1e-2), Real(1e-4));
-  for (int iterations : {0, 1, 2, 4}) {
-    const std::vector<Real> reference = referenceLambda(in, iterations);
-    LambdaCorrection lambda(iterations);
-    std::vector<Real> pred(b.alpha.size());
-    TransportReport report;
-    lambda.predict({}, in, pred, report);
-    double worst = 0;
-    for (std::size_t q = 0; q < pred.size(); ++q) worst = std::max(worst, double(std::abs(pred[q] - reference[q])));
-    // The kept fluxes are rounded to 16 bits; only corrections see that rounding.
-    EXPECT_LT(worst, 5e-3) << iterations << " iterations";
+  for (const bool keep : {true, false}) {
+    for (int iterations : {0, 1, 2, 4}) {
+      const std::vector<Real> reference = referenceLambda(in, iterations);
+      LambdaCorrection lambda(iterations, keep);
+      std::vector<Real> pred(b.alpha.size());
+      TransportReport report;
+      lambda.predict({}, in, pred, report);
+      double worst = 0;
+      for (std::size_t q = 0; q < pred.size(); ++q) worst = std::max(worst, double(std::abs(pred[q] - reference[q])));
+      // Fluxes evaluated again: the same sums in another order, round-off only. Kept fluxes are
+      // rounded to 16 bits; only corrections see that rounding.
+      EXPECT_LT(worst, keep ? 5e-3 : 1e-5) << iterations << " iterations, keep " << keep;
+      if (iterations > 0 && keep) {
+        EXPECT_GT(worst, 1e-5) << "the kept fluxes are rounded";
+      }
+    }
   }
 }
 
@@ -237,23 +243,25 @@ TEST(PhaseTransport, LambdaCorrectionKeepsFractionsNonNegativeAndVolumeExact) {
   predictUnscaled({}, in, raw);
   EXPECT_LT(*std::min_element(raw.begin(), raw.end()), Real(-0.01));  // the test is a real one
 
-  LambdaCorrection lambda(2);
-  std::vector<Real> pred(b.alpha.size());
-  TransportReport report;
-  lambda.predict({}, in, pred, report);
-  EXPECT_GT(report.correctedParticles, 0u);
-  // An extreme case (a phase pushed out at dt |u_mk| / s = 2 per step): two iterations
-  // remove nearly all of the negative mass, more of them all of it.
-  EXPECT_GT(negativeMass(pred), 0.01 * negativeMass(raw));
-  LambdaCorrection more(20);
-  std::vector<Real> converged(b.alpha.size());
-  more.predict({}, in, converged, report);
-  EXPECT_GE(*std::min_element(converged.begin(), converged.end()), Real(-1e-6));
-  const auto v1 = b.volumes(pred);
-  for (Index k = 0; k < 2; ++k) EXPECT_NEAR(v1[k], v0[k], 1e-6 * (v0[0] + v0[1]));
-  for (Real l : lambda.lambda()) {
-    EXPECT_GE(l, Real(0));
-    EXPECT_LE(l, Real(1));
+  for (const bool keep : {true, false}) {
+    LambdaCorrection lambda(2, keep);
+    std::vector<Real> pred(b.alpha.size());
+    TransportReport report;
+    lambda.predict({}, in, pred, report);
+    EXPECT_GT(report.correctedParticles, 0u);
+    // An extreme case (a phase pushed out at dt |u_mk| / s = 2 per step): two iterations
+    // remove nearly all of the negative mass, more of them all of it.
+    EXPECT_GT(negativeMass(pred), 0.01 * negativeMass(raw));
+    LambdaCorrection more(20, keep);
+    std::vector<Real> converged(b.alpha.size());
+    more.predict({}, in, converged, report);
+    EXPECT_GE(*std::min_element(converged.begin(), converged.end()), Real(-1e-6));
+    const auto v1 = b.volumes(pred);
+    for (Index k = 0; k < 2; ++k) EXPECT_NEAR(v1[k], v0[k], 1e-6 * (v0[0] + v0[1]));
+    for (Real l : lambda.lambda()) {
+      EXPECT_GE(l, Real(0));
+      EXPECT_LE(l, Real(1));
+    }
   }
 
   // Without correction the clamp breaks conservation clearly.

@@ -39,7 +39,8 @@ struct DragParams {
 
 struct TransportParams {
   TransportCorrection correction = TransportCorrection::Lambda;
-  int maxIterations = 2;  // lambda updates per step (the paper's max_iter = 2)
+  int maxIterations = 2;   // lambda updates per step (the paper's max_iter = 2)
+  bool keepFluxes = true;  // lambda: keep the first prediction's fluxes (memory) or evaluate them again
 };
 
 struct SolverParams {
@@ -54,7 +55,7 @@ struct SolverParams {
   MixtureModel model = MixtureModel::Dynamic;
   PressureSolver pressure = PressureSolver::Wcsph;
   BoundaryMethod boundary = BoundaryMethod::Akinci;
-  double separation = 0.05;  // C_m of the equilibrium model (s)
+  double separation = 0.05;           // C_m of the equilibrium model (s)
   double equilibriumResponse = 0.02;  // time over which its drift follows the acceleration (s); 0: at once
   DragParams drag;
   double diffusion = 0.0;  // C_d (m^2/s)

@@ -69,10 +69,10 @@ inline void decodeEntries(const NeighborList::Entry* e, bool wide, Index base, I
 
 }  // namespace detail
 
-// body(t, j, w), or body(t, j, w, slot) with slot the neighbour's position in i's list (for
-// per-pair data stored alongside the list; padding lanes get slots past the list's end).
-template <class Body>
-inline void forEachNeighborLane(const NeighborList& list, Index i, Body&& body) {
+// fn(js, m, first) for each group of kLanes neighbours of i: js their indices, the first m
+// real and the rest the list's base (a valid index), first the group's position in the list.
+template <class Fn>
+inline void forEachNeighborGroup(const NeighborList& list, Index i, Fn&& fn) {
   const Index n = list.count(i), base = list.base(i);
   const bool wide = list.wide(i);
   const NeighborList::Entry* nb = list.rawEntries() + list.first(i);
@@ -85,15 +85,23 @@ inline void forEachNeighborLane(const NeighborList& list, Index i, Body&& body) 
     const Index offset = group % kChunk;
     if (offset == 0)
       detail::decodeEntries(nb + std::size_t(group) * (wide ? 2 : 1), wide, base, std::min(kChunk, n - group), js);
-    const int m = int(std::min<Index>(kLanes, n - group));
-    const Index* g = js + offset;
+    fn(static_cast<const Index*>(js + offset), int(std::min<Index>(kLanes, n - group)), group);
+  }
+}
+
+// body(t, j, w) for every lane t of every group: j the neighbour, w its weight; or body(t, j,
+// w, slot) with slot the neighbour's position in i's list (for per-pair data stored alongside
+// the list; padding lanes get slots past the list's end).
+template <class Body>
+inline void forEachNeighborLane(const NeighborList& list, Index i, Body&& body) {
+  forEachNeighborGroup(list, i, [&](const Index* js, int m, Index first) {
     for (int t = 0; t < kLanes; ++t) {
       if constexpr (std::is_invocable_v<Body&, int, Index, Real, std::size_t>)
-        body(t, g[t], t < m ? Real(1) : Real(0), std::size_t(group) + std::size_t(t));
+        body(t, js[t], t < m ? Real(1) : Real(0), std::size_t(first) + std::size_t(t));
       else
-        body(t, g[t], t < m ? Real(1) : Real(0));
+        body(t, js[t], t < m ? Real(1) : Real(0));
     }
-  }
+  });
 }
 
 // fn(i) for every particle of `list`, each of its segments by one thread in increasing i:

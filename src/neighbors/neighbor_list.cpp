@@ -42,7 +42,6 @@ std::pair<Index, Index> rowSpan(const UniformGrid& grid, const Vec3& x, const In
   return {begin, end};
 }
 
-
 using Entry = NeighborList::Entry;
 
 // The scan's output after `hits` more.
@@ -53,8 +52,7 @@ EntryOut advanced(const EntryOut& o, Index hits) {
 // Calls scan(put) with put(m, j) writing hit m, j, in o's encoding (hoisted out of the loop).
 template <class Scan>
 Index withEncoding(const EntryOut& o, Scan&& scan) {
-  if (o.wide)
-    return scan([&](Index m, Index j) { std::memcpy(o.out + 2 * std::size_t(m), &j, sizeof j); });
+  if (o.wide) return scan([&](Index m, Index j) { std::memcpy(o.out + 2 * std::size_t(m), &j, sizeof j); });
   return scan([&](Index m, Index j) { o.out[m] = Entry(j - o.base); });
 }
 
@@ -151,8 +149,8 @@ Index appendWithinPortable(const CandidateBuffer& c, Index begin, Index end, con
 
 namespace {
 
-[[gnu::always_inline]] inline Index scanBuffer(const CandidateBuffer& c, Index begin, Index end, const Vec3& x,
-                                               Real h2, Index skip, EntryOut out) {
+[[gnu::always_inline]] inline Index scanBuffer(const CandidateBuffer& c, Index begin, Index end, const Vec3& x, Real h2,
+                                               Index skip, EntryOut out) {
 #if defined(__AVX512F__) && !defined(MIXSPH_DOUBLE)
   const __m512 px = _mm512_set1_ps(x.x), py = _mm512_set1_ps(x.y), pz = _mm512_set1_ps(x.z);
   const __m512 limit = _mm512_set1_ps(h2);
@@ -178,8 +176,7 @@ namespace {
 
 }  // namespace
 
-Index appendWithin(const CandidateBuffer& c, Index begin, Index end, const Vec3& x, Real h2, Index skip,
-                   EntryOut out) {
+Index appendWithin(const CandidateBuffer& c, Index begin, Index end, const Vec3& x, Real h2, Index skip, EntryOut out) {
   return scanBuffer(c, begin, end, x, h2, skip, out);
 }
 
@@ -338,7 +335,8 @@ bool gatherCandidates(const UniformGrid& grid, int cx, int cy, int cz, ConstVec3
         const __mmask16 valid = left >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << left) - 1);
         const __m512 px = _mm512_maskz_loadu_ps(valid, t.x + j), py = _mm512_maskz_loadu_ps(valid, t.y + j),
                      pz = _mm512_maskz_loadu_ps(valid, t.z + j);
-        const __m512 d2 = _mm512_add_ps(_mm512_add_ps(excess(px, lox, hix), excess(py, loy, hiy)), excess(pz, loz, hiz));
+        const __m512 d2 =
+            _mm512_add_ps(_mm512_add_ps(excess(px, lox, hix), excess(py, loy, hiy)), excess(pz, loz, hiz));
         const __mmask16 keep = _mm512_mask_cmp_ps_mask(valid, d2, limit, _CMP_LT_OQ);
         _mm512_mask_compressstoreu_ps(buf.x + o, keep, px);
         _mm512_mask_compressstoreu_ps(buf.y + o, keep, py);
@@ -416,8 +414,7 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
       if (qs[c] == qs[c + 1] || (filter && !cellsNearTargets[c])) continue;
       const int cx = int(c % Index(d[0])), cy = int((c / Index(d[0])) % Index(d[1])),
                 cz = int(c / (Index(d[0]) * Index(d[1])));
-      const bool buffered =
-          gatherCandidates(grid, cx, cy, cz, targets, cs, boundsOf(query, qs[c], qs[c + 1]), h2, buf);
+      const bool buffered = gatherCandidates(grid, cx, cy, cz, targets, cs, boundsOf(query, qs[c], qs[c + 1]), h2, buf);
       perCell(c, buffered ? &buf : nullptr);
     }
   };
@@ -488,8 +485,8 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
     const Index queries = queriesOf(g), before = groupQueries_[g];
     if (queries == 0) continue;
     // Scaled by the change in the group's particle count: fluid moves from cell to cell.
-    const Index estimate = before > 0 ? Index(std::uint64_t(groupUsed_[g]) * queries / before)
-                                      : Index(perQuery * double(queries));
+    const Index estimate =
+        before > 0 ? Index(std::uint64_t(groupUsed_[g]) * queries / before) : Index(perQuery * double(queries));
     total += estimate + estimate / 32 + 2 * kSlack;
   }
   groupRegion_[groups] = total;
@@ -523,8 +520,7 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
                   cand && cand->count > 0 && (baseWord(cand->index[0], cand->index[cand->count - 1] + 1) & kWide);
               for (Index i = qs[c]; i < qs[c + 1]; ++i) {
                 const Index skip = excludeSelf ? i : ~Index(0);
-                const Index width =
-                    (cand ? cellWide : (rowWord(grid, query[i], cs) & kWide) != 0) ? 2 : 1;
+                const Index width = (cand ? cellWide : (rowWord(grid, query[i], cs) & kWide) != 0) ? 2 : 1;
                 need += width * (cand ? countWithin(*cand, query[i], h2, skip)
                                       : countWithin(grid, h2, query[i], targets, cs) - (excludeSelf ? 1 : 0));
                 // Scans of the rows (cells too full to buffer) need room for all their candidates.

@@ -48,7 +48,11 @@ Object<Scene> buildSceneSchema() {
               {.doc = "`lambda`: the paper's iterative flux scaling; `old`: cancel a pair's drift flux that alone "
                       "would go negative (Jiang et al. 2020); `none`: clamp negatives and renormalise."})
       .integer("max_iterations", &TransportParams::maxIterations,
-               {.doc = "Lambda updates per step (the paper's max_iter).", .min = 0, .max = 100});
+               {.doc = "Lambda updates per step (the paper's max_iter).", .min = 0, .max = 100})
+      .boolean("keep_fluxes", &TransportParams::keepFluxes,
+               {.doc = "Lambda: keep every pair's fluxes from the first prediction for the corrections (2 B per "
+                       "pair and phase, about 60 B per particle), or evaluate them again (slower where many "
+                       "particles go negative)."});
 
   Object<SolverParams> model("the mixture model and its numerics");
   model

@@ -15,29 +15,39 @@ inline Real pairMin(Real a, Real b) {
 }
 
 // Adds dt sum_j (lambda_ij - lambda_ij of the previous round) T_ij to particle i's prediction;
-// returns whether a fraction is negative.
-template <Index KC>
-bool correctPrediction(const NeighborList& neighbors, Index i, Index phases, Real dt, const Real* lambda,
-                       const Real* before, const LambdaCorrection::KeptFlux* fluxes, Real* pred) {
-  constexpr Index kDC = KC ? KC - 1 : kMaxPhases;
-  const Index D = phaseCount<KC>(phases) - 1;
-  const LambdaCorrection::KeptFlux* kept = fluxes + pairFluxSlot(neighbors, i) * D;
+// returns whether a fraction is negative. The fluxes T_ij are read from `kept` (Keep) or
+// evaluated again. lambda_ij changed only where i or j was updated this round: if i was not,
+// the groups of neighbours none of which was are skipped.
+template <Index KC, bool Keep>
+bool correctPrediction(const TransportInputs& in, const CubicSplineKernel& kernel, Index i, const Real* lambda,
+                       const Real* before, const std::uint8_t* updated, const LambdaCorrection::KeptFlux* kept,
+                       Real* pred) {
+  const Index K = phaseCount<KC>(in.phases), D = K - 1;
+  const Real twoCdV0 = Real(2) * in.diffusion * in.V0, epsH2 = in.epsH2;
+  const FluxTerms terms{K, D, in.V0, in.alpha.data(), in.drift.data()};
+  const Vec3 xi = in.x[i];
   const Real li = lambda[i], bi = before[i];
-  Real acc[kDC][kLanes] = {};
-  forEachNeighborLane(neighbors, i, [&](int lane, Index j, Real w, std::size_t slot) {
-    const Real change = w * (pairMin(li, lambda[j]) - pairMin(bi, before[j]));
-    for (Index k = 0; k < D; ++k) acc[k][lane] += change * Real(kept[slot * D + k]);
+  const bool self = updated[i] != 0;
+  Real acc[KC ? KC - 1 : kMaxPhases][kLanes] = {};
+  forEachNeighborGroup(*in.neighbors, i, [&](const Index* js, int m, Index first) {
+    if (!self) {
+      unsigned any = 0;
+      for (int t = 0; t < kLanes; ++t) any |= updated[js[t]];
+      if (!any) return;
+    }
+    for (int t = 0; t < kLanes; ++t) {
+      const Index j = js[t];
+      const Real change = (t < m ? Real(1) : Real(0)) * (pairMin(li, lambda[j]) - pairMin(bi, before[j]));
+      if constexpr (Keep) {
+        const std::size_t slot = std::size_t(first) + std::size_t(t);
+        for (Index k = 0; k < D; ++k) acc[k][t] += change * Real(kept[slot * D + k]);
+      } else {
+        const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
+        for (Index k = 0; k < D; ++k) acc[k][t] += change * pairFlux(terms, geo, i, j, k);
+      }
+    }
   });
-  Real rest = 0;
-  bool negative = false;
-  for (Index k = 0; k < D; ++k) {
-    const Real sum = laneSum(acc[k]);
-    rest -= sum;
-    pred[k] += dt * sum;
-    negative |= pred[k] < Real(0);
-  }
-  pred[D] += dt * rest;
-  return negative || pred[D] < Real(0);
+  return finishPrediction(terms, in.dt, acc, pred);
 }
 
 }  // namespace
@@ -50,7 +60,7 @@ std::size_t LambdaCorrection::allocatedBytes() const {
 
 void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
                                TransportReport& report) {
-  const Index K = in.phases, D = K - 1;
+  const Index K = in.phases;
   const Index n = in.x.size();
   const CubicSplineKernel kernel = *in.kernel;
   const NeighborList& neighbors = *in.neighbors;
@@ -62,16 +72,23 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
     updated_.assign(n, 0);
     marked_.assign(n, 0);
   }
-  const std::size_t slots = pairFluxSlots(neighbors) * D;
-  growDiscarding(fluxes_, slots, 32);
 
-  // First prediction, lambda = 1 everywhere; every pair's fluxes are kept.
-  dispatchPhaseCount(K, [&](auto KC) {
-    forEachParticleBySegment(policy, neighbors, [&](Index i) {
-      negative_[i] = predictParticle<KC>(
-          in, kernel, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K], fluxes_.data());
+  // First prediction, lambda = 1 everywhere, keeping every pair's fluxes or not.
+  auto one = [](Index) { return Real(1); };
+  if (keepFluxes_) {
+    growDiscarding(fluxes_, pairFluxSlots(neighbors) * std::size_t(K - 1), 32);
+    dispatchPhaseCount(K, [&](auto KC) {
+      forEachParticleBySegment(policy, neighbors, [&](Index i) {
+        negative_[i] = predictParticle<KC>(in, kernel, i, one, &alphaNext[std::size_t(i) * K], fluxes_.data());
+      });
     });
-  });
+  } else {
+    dispatchPhaseCount(K, [&](auto KC) {
+      forEachParticle(policy, n, [&](Index i) {
+        negative_[i] = predictParticle<KC>(in, kernel, i, one, &alphaNext[std::size_t(i) * K]);
+      });
+    });
+  }
   // The negative particles, in increasing order (the same for any thread count).
   auto collectNegatives = [&] {
     negativeList_.clear();
@@ -83,9 +100,7 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
 
   const Real* lambda = lambda_.data();
   const Real* before = lambdaBefore_.data();
-  const Real dt = in.dt;
-  for (report.iterations = 0; int(report.iterations) < maxIterations_ && !negativeList_.empty();
-       ++report.iterations) {
+  for (report.iterations = 0; int(report.iterations) < maxIterations_ && !negativeList_.empty(); ++report.iterations) {
     const Index negatives = Index(negativeList_.size());
     // Eq. 21 on the particles that went negative; Delta alpha = alpha~ - alpha^n.
     forEachParticle(policy, negatives, [&](Index t) {
@@ -99,15 +114,20 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
       updated_[i] = 1;
     });
     // The particles whose predictions change are the updated ones and their neighbours; they
-    // are re-predicted with the kept fluxes: alpha~_i += dt sum_j (lambda_ij' - lambda_ij) T_ij.
+    // are re-predicted from the pairs whose lambda_ij changed: alpha~_i += dt sum_j
+    // (lambda_ij' - lambda_ij) T_ij.
     // A particle that is not re-predicted keeps its sign, which was non-negative: a negative
     // one was updated.
-    auto repredict = [&](auto KC, Index i) {
-      negative_[i] =
-          correctPrediction<decltype(KC)::value>(neighbors, i, K, dt, lambda, before, fluxes_.data(),
-                                                 &alphaNext[std::size_t(i) * K]);
-    };
     const std::uint8_t* updated = updated_.data();
+    auto repredict = [&](auto KC, Index i) {
+      constexpr Index kc = decltype(KC)::value;
+      Real* pred = &alphaNext[std::size_t(i) * K];
+      if (keepFluxes_)
+        negative_[i] = correctPrediction<kc, true>(in, kernel, i, lambda, before, updated,
+                                                   fluxes_.data() + pairFluxSlot(neighbors, i) * (K - 1), pred);
+      else
+        negative_[i] = correctPrediction<kc, false>(in, kernel, i, lambda, before, updated, nullptr, pred);
+    };
     if (std::size_t(negatives) * 64 < std::size_t(n)) {
       // Few updated (the usual case outside splashes): they and their neighbours are listed
       // serially, in order, and only they are visited.
@@ -127,15 +147,8 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
       });
       for (Index i : dirtyList_) marked_[i] = 0;
     } else {
-      // Many: every particle looks at its own neighbours' flags (gather form, in parallel).
-      dispatchPhaseCount(K, [&](auto KC) {
-        forEachParticle(policy, n, [&](Index i) {
-          bool changed = updated[i] != 0;
-          if (!changed)
-            for (Index j : neighbors[i]) changed |= updated[j] != 0;
-          if (changed) repredict(KC, i);
-        });
-      });
+      // Many: every particle, in parallel; those with no updated neighbour add nothing.
+      dispatchPhaseCount(K, [&](auto KC) { forEachParticle(policy, n, [&](Index i) { repredict(KC, i); }); });
     }
     // The lambdas of this round become the reference of the next.
     forEachParticle(policy, negatives, [&](Index t) {

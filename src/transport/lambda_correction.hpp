@@ -9,11 +9,17 @@
 //
 // so the final prediction is made with the last lambdas.
 //
-// The first prediction keeps every pair's fluxes (K-1 per pair, in 16 bits), so that a new
-// prediction is a sum over the pairs whose lambda_ij changed, of the change in lambda_ij times
-// the kept flux, with no kernel evaluated again: alpha~_i += dt sum_j (lambda_ij' - lambda_ij) T_ij.
-// Both particles of a pair use the same kept value, so the correction conserves every phase
-// exactly; the rounding of the kept fluxes (2^-9 relative) touches only the corrections.
+// A new prediction is the last one plus a sum over the pairs whose lambda_ij changed:
+// alpha~_i += dt sum_j (lambda_ij' - lambda_ij) T_ij, over the groups of neighbours in which
+// one was updated. The fluxes T_ij of that sum are either
+//   - kept from the first prediction (keepFluxes, the default): K-1 per pair in 16 bits, 2 B
+//     per pair and phase, read back with no kernel evaluated; their rounding (2^-9 relative)
+//     touches only the corrections; or
+//   - evaluated again: no memory, but in a splash, where a third of the particles go
+//     negative, each round costs about another prediction.
+// Either way both particles of a pair use the same value with opposite signs (a kept flux
+// rounds symmetrically; pairFlux is exactly antisymmetric), so the correction conserves every
+// phase exactly.
 
 #include <cstdint>
 #include <vector>
@@ -28,7 +34,8 @@ class LambdaCorrection final : public TransportScheme {
   // 2 bytes a flux instead of 4 (the correction's largest buffer), with float's range.
   using KeptFlux = BFloat16;
 
-  explicit LambdaCorrection(int maxIterations) : maxIterations_(maxIterations) {}
+  explicit LambdaCorrection(int maxIterations, bool keepFluxes = true)
+      : maxIterations_(maxIterations), keepFluxes_(keepFluxes) {}
   void predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
                TransportReport& report) override;
 
@@ -38,6 +45,7 @@ class LambdaCorrection final : public TransportScheme {
 
  private:
   int maxIterations_;
+  bool keepFluxes_;
   std::vector<Real> lambda_, lambdaBefore_;
   std::vector<KeptFlux> fluxes_;
   // Per particle: whether a fraction is negative, whether lambda was updated this round, and

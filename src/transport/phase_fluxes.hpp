@@ -48,6 +48,39 @@ inline FluxGeometry fluxGeometry(const CubicSplineKernel& kernel, Real twoCdV0, 
 // The fluxes of the last phase are minus the sum of the others' (sum_k alpha_k u_mk = 0 and
 // sum_k alpha_k = 1 make them so), which keeps sum_k alpha~_k = sum_k alpha_k to round-off.
 
+// The flux of phase k (< K-1) from pair (i, j), T_m,ij + T_d,ij, with geo the pair's geometry.
+// Exactly antisymmetric: the pair (j, i) gives its negative to the last bit, since every term
+// changes sign exactly (the sums q_i + q_j and geo.diffusion are symmetric).
+struct FluxTerms {
+  Index K, D;
+  Real V0;
+  const Real* alpha;
+  const Vec3* q;
+};
+// The neighbour's offsets are in 32-bit arithmetic (j K < 2^32 for any scene that fits in
+// memory), as vector gathers take them.
+inline Real pairFlux(const FluxTerms& c, const FluxGeometry& geo, Index i, Index j, Index k) {
+  const Real Tm = -c.V0 * dot(c.q[std::size_t(i) * c.D + k] + c.q[j * c.D + k], geo.gradW);
+  const Real Td = geo.diffusion * (c.alpha[std::size_t(i) * c.K + k] - c.alpha[j * c.K + k]);
+  return Tm + Td;
+}
+
+// alpha~ of a particle from its per-lane flux sums: phases 0..K-2 from theirs, the last from
+// minus their total. Returns whether any is negative.
+template <std::size_t Phases>
+inline bool finishPrediction(const FluxTerms& c, Real dt, const Real (&acc)[Phases][kLanes], Real* out) {
+  bool negative = false;
+  Real rest = 0;
+  for (Index k = 0; k < c.D; ++k) {
+    const Real sum = laneSum(acc[k]);
+    rest -= sum;
+    out[k] += dt * sum;
+    negative |= out[k] < Real(0);
+  }
+  out[c.D] += dt * rest;
+  return negative || out[c.D] < Real(0);
+}
+
 // Eq. 20 for one particle: alpha~_k,i = alpha^n_k,i + dt sum_j w_ij (T_m,ij + T_d,ij), with the
 // pair weight w_ij = weight(j) (lambda_ij; 1 without correction). Writes the K predictions to
 // `out` and returns whether any is negative. KC is the phase count if known at compile time,
@@ -67,35 +100,22 @@ template <Index KC, class Weight, class Flux = Real>
 inline bool predictParticle(const TransportInputs& in, const CubicSplineKernel& kernel, Index i, Weight&& weight,
                             Real* out, Flux* pairFluxes = nullptr) {
   const Index K = phaseCount<KC>(in.phases), D = K - 1;
-  const Real twoCdV0 = Real(2) * in.diffusion * in.V0, V0 = in.V0, epsH2 = in.epsH2;
+  const Real twoCdV0 = Real(2) * in.diffusion * in.V0, epsH2 = in.epsH2;
   const Vec3 xi = in.x[i];
-  const Real* alpha = in.alpha.data();
-  const Vec3* q = in.drift.data();
+  const FluxTerms terms{K, D, in.V0, in.alpha.data(), in.drift.data()};
   Flux* kept = pairFluxes ? pairFluxes + pairFluxSlot(*in.neighbors, i) * D : nullptr;
   Real acc[KC ? KC : kMaxPhases][kLanes] = {};
-  // Neighbour offsets in 32-bit arithmetic (j K < 2^32 for any scene that fits in memory):
-  // vector gathers take 32-bit indices.
   forEachNeighborLane(*in.neighbors, i, [&](int t, Index j, Real w, std::size_t slot) {
     const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
     const Real wij = w * weight(j);
     for (Index k = 0; k < D; ++k) {
-      const Real Tm = -V0 * dot(q[std::size_t(i) * D + k] + q[j * D + k], geo.gradW);
-      const Real Td = geo.diffusion * (alpha[std::size_t(i) * K + k] - alpha[j * K + k]);
-      acc[k][t] += wij * (Tm + Td);
-      if constexpr (!std::is_same_v<Flux, Real>) kept[slot * D + k] = Flux(Tm + Td);
+      const Real T = pairFlux(terms, geo, i, j, k);
+      acc[k][t] += wij * T;
+      if constexpr (!std::is_same_v<Flux, Real>) kept[slot * D + k] = Flux(T);
     }
   });
-  bool negative = false;
-  Real rest = 0;
-  for (Index k = 0; k < D; ++k) {
-    const Real sum = laneSum(acc[k]);
-    rest -= sum;
-    out[k] = alpha[std::size_t(i) * K + k] + in.dt * sum;
-    negative |= out[k] < Real(0);
-  }
-  out[D] = alpha[std::size_t(i) * K + D] + in.dt * rest;
-  negative |= out[D] < Real(0);
-  return negative;
+  for (Index k = 0; k < K; ++k) out[k] = in.alpha[std::size_t(i) * K + k];
+  return finishPrediction(terms, in.dt, acc, out);
 }
 
 }  // namespace mixsph

@@ -24,7 +24,7 @@ class NoCorrection final : public TransportScheme {
 std::unique_ptr<TransportScheme> makeTransportScheme(const TransportParams& params) {
   switch (params.correction) {
     case TransportCorrection::Lambda:
-      return std::make_unique<LambdaCorrection>(params.maxIterations);
+      return std::make_unique<LambdaCorrection>(params.maxIterations, params.keepFluxes);
     case TransportCorrection::OldFix:
       return std::make_unique<OldFixCorrection>();
     case TransportCorrection::None:
