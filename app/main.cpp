@@ -1,5 +1,7 @@
 // mixsph: the command line of the simulator.
 
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <vector>
@@ -10,6 +12,10 @@
 
 int main(int argc, char** argv) {
   using namespace mixsph;
+  // Buffers of a megabyte and more (fields, neighbour lists) are mapped on their own and
+  // returned to the system when freed. glibc would otherwise raise this threshold to the size
+  // of the largest block freed, and a list that grows would leave its old block in the heap.
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   CLI::App app{"mixsph: multiphase fluids with the dynamic non-equilibrium mixture model (Jiang & Lan 2021)"};
   app.set_version_flag("--version",
                        std::string(build::version()) + " (" + build::commit() + ", " + build::precision() + ")");

@@ -200,7 +200,7 @@ void NeighborList::reserve(std::size_t entries, bool keep) {
   if (keep)
     growKeeping(entries_, entries);
   else
-    growDiscarding(entries_, entries);
+    growDiscarding(entries_, entries, 32);  // 3 % to spare: lists lengthen slowly
 }
 
 namespace {
