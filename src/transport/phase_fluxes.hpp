@@ -48,17 +48,20 @@ inline FluxGeometry fluxGeometry(const CubicSplineKernel& kernel, Real twoCdV0, 
 // The fluxes of the last phase are minus the sum of the others' (sum_k alpha_k u_mk = 0 and
 // sum_k alpha_k = 1 make them so), which keeps sum_k alpha~_k = sum_k alpha_k to round-off.
 
-// The flux of phase k (< K-1) from pair (i, j), T_m,ij + T_d,ij, with geo the pair's geometry.
-// Exactly antisymmetric: the pair (j, i) gives its negative to the last bit, since every term
-// changes sign exactly (the sums q_i + q_j and geo.diffusion are symmetric).
+// What the fluxes read: K phases (D = K-1 with drifts), V0, alpha^n (K per particle) and the
+// drifts alpha_k u_mk (D per particle).
 struct FluxTerms {
   Index K, D;
   Real V0;
   const Real* alpha;
   const Vec3* q;
 };
-// The neighbour's offsets are in 32-bit arithmetic (j K < 2^32 for any scene that fits in
-// memory), as vector gathers take them.
+
+// The flux of phase k (< K-1) from pair (i, j), T_m,ij + T_d,ij, with geo the pair's geometry.
+// Exactly antisymmetric: the pair (j, i) gives its negative to the last bit, since every term
+// changes sign exactly (the sums q_i + q_j and geo.diffusion are symmetric). The neighbour's
+// offsets are in 32-bit arithmetic (j K < 2^32 for any scene that fits in memory), as vector
+// gathers take them.
 inline Real pairFlux(const FluxTerms& c, const FluxGeometry& geo, Index i, Index j, Index k) {
   const Real Tm = -c.V0 * dot(c.q[std::size_t(i) * c.D + k] + c.q[j * c.D + k], geo.gradW);
   const Real Td = geo.diffusion * (c.alpha[std::size_t(i) * c.K + k] - c.alpha[j * c.K + k]);
