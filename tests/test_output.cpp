@@ -107,11 +107,15 @@ TEST(Ply, HasTheDocumentedPropertiesAndTheSolverValuesInIdOrder) {
 }
 
 TEST(Determinism, OneAndTwoThreadsGiveTheSameFramesBitForBit) {
-  std::string frames[2];
-  for (int t = 0; t < 2; ++t) {
-    Simulation sim(test::sceneFromJson(kScene), "frames", ExecutionPolicy{t + 1});
-    for (int n = 0; n < 100; ++n) sim.solver().step();
-    frames[t] = encodePly(sim.solver());
+  for (const bool keep : {true, false}) {  // the lambda correction's fluxes kept or evaluated again
+    Scene scene = test::sceneFromJson(kScene);
+    scene.solver.transport.keepFluxes = keep;
+    std::string frames[2];
+    for (int t = 0; t < 2; ++t) {
+      Simulation sim(scene, "frames", ExecutionPolicy{t + 1});
+      for (int n = 0; n < 100; ++n) sim.solver().step();
+      frames[t] = encodePly(sim.solver());
+    }
+    EXPECT_TRUE(frames[0] == frames[1]) << "keep_fluxes " << keep;
   }
-  EXPECT_TRUE(frames[0] == frames[1]);
 }
