@@ -48,7 +48,9 @@ MixtureSolver::MixtureSolver(const SolverParams& params, PhaseTable phases, Init
   fields_.rho = store_.add<Real>("rho", 1, FieldRole::Scratch);
   fields_.p = store_.add<Real>("p", 1, FieldRole::Scratch);
   fields_.f = store_.add<Vec3>("f", 1, FieldRole::Scratch);
-  fields_.drift = store_.add<Vec3>("drift", K - 1, FieldRole::Scratch);
+  // With two phases the one drift per particle takes the force's storage: the velocity update
+  // reads a particle's force before it writes its drift, and no one reads the force after.
+  fields_.drift = K == 2 ? fields_.f : store_.add<Vec3>("drift", K - 1, FieldRole::Scratch);
   fields_.alphaNext = store_.add<Real>("alphaNext", K, FieldRole::Scratch);
 
   const Index n = Index(fluid.x.size());

@@ -38,7 +38,7 @@ struct FluidFields {
   FieldId<Real> rho;        // density estimate rho_i (Eq. 11)
   FieldId<Real> p;          // pressure (Eq. 12)
   FieldId<Vec3> f;          // (F^p + F^v) / V_i
-  FieldId<Vec3> drift;      // alpha_k u_mk of phases 0..K-2 (the last is minus their sum)
+  FieldId<Vec3> drift;      // alpha_k u_mk of phases 0..K-2 (the last is minus their sum); f's storage if K = 2
   FieldId<Real> alphaNext;  // alpha^{n+1}, K per particle
 };
 

@@ -31,8 +31,10 @@ struct PhaseVelocityInputs {
 struct PhaseVelocityOutputs {
   std::span<Vec3> uk;     // u_k: u^n on entry, u^{n+1} on return (K per particle)
   std::span<Vec3> u;      // u^{n+1}_i = sum_k alpha^n_k u^{n+1}_k (written over u^n)
-  std::span<Vec3> drift;  // alpha^n_k u_mk = alpha_k (u^{n+1}_k - u^{n+1}) of phases 0..K-2, K-1 per particle
-                          // (sum_k alpha_k u_mk = 0 gives the last)
+  // alpha^n_k u_mk = alpha_k (u^{n+1}_k - u^{n+1}) of phases 0..K-2, K-1 per particle (sum_k
+  // alpha_k u_mk = 0 gives the last). May be the storage of in.f: particle i's force is read
+  // before its drift is written.
+  std::span<Vec3> drift;
 };
 
 void updatePhaseVelocities(const ExecutionPolicy& policy, DragIntegration integration, const PhaseVelocityInputs& in,
