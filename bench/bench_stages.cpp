@@ -145,17 +145,21 @@ void BM_TransportNone(benchmark::State& state) {
   report(state, s.particleCount());
 }
 
-// Keep: the first prediction's fluxes kept for the corrections (the default), or evaluated again.
-template <bool Keep>
-void BM_TransportLambda(benchmark::State& state) {
-  MixtureSolver& s = block(Index(state.range(0)));
-  const TransportInputs in = transportInputs(s);
+// The lambda correction on `in`; keep: the first prediction's fluxes kept for the corrections
+// (the default), or evaluated again.
+void timeLambda(benchmark::State& state, const MixtureSolver& s, const TransportInputs& in, bool keep) {
   std::vector<Real> next(in.alpha.size());
-  LambdaCorrection lambda(2, Keep);
+  LambdaCorrection lambda(2, keep);
   TransportReport r;
   for (auto _ : state) lambda.predict(s.policy(), in, next, r);
   report(state, s.particleCount());
   state.counters["corrected"] = r.correctedParticles;
+}
+
+template <bool Keep>
+void BM_TransportLambda(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  timeLambda(state, s, transportInputs(s), Keep);
 }
 
 // The correction where a quarter of the particles would go negative (as in a splash: at 0.5 s
@@ -173,12 +177,7 @@ void BM_TransportLambdaSplash(benchmark::State& state) {
     drift[i] = d * (Real(60) * in.alpha[2 * i] / norm(d));
   }
   in.drift = drift;
-  std::vector<Real> next(in.alpha.size());
-  LambdaCorrection lambda(2, Keep);
-  TransportReport r;
-  for (auto _ : state) lambda.predict(s.policy(), in, next, r);
-  report(state, s.particleCount());
-  state.counters["corrected"] = r.correctedParticles;
+  timeLambda(state, s, in, Keep);
 }
 
 constexpr int64_t k65K = 65600, k1M = 1000000;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <random>
 #include <set>
+#include <string>
 
 #include "core/storage.hpp"
 #include "neighbors/cell_sort.hpp"
@@ -50,6 +51,12 @@ std::set<std::pair<Index, Index>> fromList(const NeighborList& list, const std::
   for (Index i = 0; i < list.size(); ++i)
     for (Index j : list[i]) pairs.insert({id[i], id[j]});
   return pairs;
+}
+
+// Both lists hold the same neighbours, list by list.
+void expectSameLists(const NeighborList& a, const NeighborList& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (Index i = 0; i < a.size(); ++i) ASSERT_TRUE(std::ranges::equal(a[i], b[i])) << what << ", particle " << i;
 }
 
 }  // namespace
@@ -281,10 +288,8 @@ TEST(NeighborList, SortedBuildEqualsBruteForceIncludingOverfullNeighbourhoods) {
   // Two threads give the same lists.
   NeighborList two;
   two.buildSorted(ExecutionPolicy{2}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
-  for (Index i = 0; i < list.size(); ++i) {
-    ASSERT_EQ(list.first(i), two.first(i));
-    ASSERT_TRUE(std::ranges::equal(list[i], two[i]));
-  }
+  for (Index i = 0; i < list.size(); ++i) ASSERT_EQ(list.first(i), two.first(i));
+  expectSameLists(list, two, "two threads");
 }
 
 TEST(NeighborList, SortedBuildAgainstAnotherSortedSet) {
@@ -329,13 +334,10 @@ TEST(NeighborList, SortedRebuildsStayExactAsTheParticlesMove) {
     const SortedSet s = sortByCell(grid, box, x);
     list.buildSorted({}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
     two.buildSorted(ExecutionPolicy{2}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
-    ASSERT_EQ(fromList(list, s.id), bruteForce(x, h)) << "round " << round;
-    Index pairs = 0;
-    for (Index i = 0; i < list.size(); ++i) {
-      pairs += list.count(i);
-      ASSERT_TRUE(std::ranges::equal(list[i], two[i])) << "round " << round << ", particle " << i;
-    }
-    EXPECT_EQ(list.pairCount(), pairs);
+    const auto expected = bruteForce(x, h);
+    ASSERT_EQ(fromList(list, s.id), expected) << "round " << round;
+    EXPECT_EQ(list.pairCount(), expected.size()) << "round " << round;  // no pair twice
+    expectSameLists(list, two, "two threads, round " + std::to_string(round));
     expectLanesMatchLists(list, s.x.size());
   }
 }
@@ -364,10 +366,8 @@ TEST(NeighborList, ListsSpanningMoreThanSixteenBitsAreWideAndExact) {
     EXPECT_GT(sorted.wideCount(), 10000u) << "round " << round;
     EXPECT_LT(sorted.wideCount(), sorted.size() - 10000u) << "round " << round;
     EXPECT_GT(rows.wideCount(), 10000u);
-    for (Index i = 0; i < sorted.size(); ++i) {
-      ASSERT_TRUE(std::ranges::equal(sorted[i], rows[i])) << "round " << round << ", particle " << i;
-      ASSERT_TRUE(std::ranges::equal(sorted[i], two[i])) << "round " << round << ", particle " << i;
-    }
+    expectSameLists(sorted, rows, "rows, round " + std::to_string(round));
+    expectSameLists(sorted, two, "two threads, round " + std::to_string(round));
     expectLanesMatchLists(sorted, s.x.size());
     expectLanesMatchLists(rows, s.x.size());
     // Against all targets, for some particles of each kind (pairs within rounding of h aside).

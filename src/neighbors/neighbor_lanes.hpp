@@ -10,7 +10,6 @@
 // list's base, which may be i): the kernels and regularised denominators used here are.
 
 #include <algorithm>
-#include <cstring>
 #include <type_traits>
 
 #include "core/parallel.hpp"
@@ -54,16 +53,8 @@ inline void decodeEntries(const NeighborList::Entry* e, bool wide, Index base, I
     store(full, _mm256_blendv_epi8(vbase, whole(full), real));
 #else
   const Index padded = (size + kLanes - 1) / kLanes * kLanes;
-  for (Index k = 0; k < padded; ++k) {
-    Index j = base;
-    if (k < size) {
-      if (wide)
-        std::memcpy(&j, e + 2 * std::size_t(k), sizeof j);
-      else
-        j = base + Index(e[k]);
-    }
-    js[k] = j;
-  }
+  for (Index k = 0; k < padded; ++k)
+    js[k] = k < size ? NeighborRange::decode(e + std::size_t(k) * (wide ? 2 : 1), base, wide) : base;
 #endif
 }
 

@@ -205,17 +205,24 @@ void NeighborList::reserve(std::size_t entries, bool keep) {
 
 namespace {
 
+constexpr Index kWide = NeighborList::kWideBit;
+
 // The base word of lists drawn from the targets [begin, end): narrow if they fit 16 bits.
-constexpr Index kWide = Index(1) << 31;
 Index baseWord(Index begin, Index end) {
   return end - begin > NeighborList::kNarrowSpan ? (begin | kWide) : begin;
 }
 // Storage entries of a list of `count` neighbours.
-Index entriesOf(Index count, Index baseWord) {
-  return (baseWord & kWide) ? 2 * count : count;
+Index entriesOf(Index count, Index word) {
+  return (word & kWide) ? 2 * count : count;
 }
-// The base word of the lists drawn from the rows around x's cell.
-Index rowWord(const UniformGrid& grid, const Vec3& x, const Index* cellStart) {
+// Where the hits of a list with this base word go.
+EntryOut entryOut(Entry* out, Index word) {
+  return {out, word & ~kWide, (word & kWide) != 0};
+}
+// The base word of x's list: drawn from the buffered candidates of its cell (in increasing
+// index order), or without them from the rows around its cell.
+Index listWord(const UniformGrid& grid, const Vec3& x, const Index* cellStart, const CandidateBuffer* cand) {
+  if (cand) return cand->count > 0 ? baseWord(cand->index[0], cand->index[cand->count - 1] + 1) : 0;
   const auto [begin, end] = rowSpan(grid, x, cellStart);
   return baseWord(begin, end);
 }
@@ -228,7 +235,6 @@ void checkTargetCount(ConstVec3ArrayView targets) {
 void NeighborList::build(const ExecutionPolicy& policy, const UniformGrid& grid, Real h, ConstVec3ArrayView query,
                          ConstVec3ArrayView targets, std::span<const Index> targetCellStart, bool excludeSelf,
                          std::span<const std::uint8_t> cellsNearTargets) {
-  static_assert(kWideBit == kWide);
   checkTargetCount(targets);
   const Index n = query.size();
   const Real h2 = h * h;
@@ -246,7 +252,7 @@ void NeighborList::build(const ExecutionPolicy& policy, const UniformGrid& grid,
     const Vec3 xi = query[i];
     const bool near = hasTargets(xi);
     count_[i] = near ? countWithin(grid, h2, xi, targets, cs) - self : 0;
-    base_[i] = near ? rowWord(grid, xi, cs) : 0;
+    base_[i] = near ? listWord(grid, xi, cs, nullptr) : 0;
   });
   Index total = 0;
   segments_.clear();
@@ -276,7 +282,7 @@ void NeighborList::build(const ExecutionPolicy& policy, const UniformGrid& grid,
         for (Index i = begin; i < end; ++i) {
           if (count_[i] == 0) continue;
           const Vec3 xi = query[i];
-          const EntryOut out{entries_.data() + start_[i], base(i), wide(i)};
+          const EntryOut out = entryOut(entries_.data() + start_[i], base_[i]);
           const Index skip = excludeSelf ? i : ~Index(0);
           Index found = 0;
           grid.forEachNeighborRow(xi, [&](Index c0, Index c1) {
@@ -431,14 +437,10 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
     Index cursor = begin;
     bool overflow = false;
     forEachCell(g, buf, [&](Index c, const CandidateBuffer* cand) {
-      // The lists drawn from the buffer share its span; those drawn from the rows have each
-      // their own.
-      const Index cellWord = cand && cand->count > 0 ? baseWord(cand->index[0], cand->index[cand->count - 1] + 1) : 0;
       for (Index i = qs[c]; i < qs[c + 1] && !overflow; ++i) {
         const Vec3 xi = query[i];
-        const Index word = cand ? cellWord : rowWord(grid, xi, cs);
-        const Index width = (word & kWide) ? 2 : 1;
-        const Index bound = (cand ? cand->count : rowCandidates(grid, xi, cs)) * width;
+        const Index word = listWord(grid, xi, cs, cand);
+        const Index bound = entriesOf(cand ? cand->count : rowCandidates(grid, xi, cs), word);
         // Near the region's end the scan writes into `spare` first, and its hits are copied
         // if they fit with the room the region keeps after its last list.
         const bool direct = cursor + bound + kSlack <= limit;
@@ -446,18 +448,18 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
           overflow = true;
           return;
         }
-        const EntryOut out{direct ? entries_.data() + cursor : spare.data(), word & ~kWide, width == 2};
+        const EntryOut out = entryOut(direct ? entries_.data() + cursor : spare.data(), word);
         const Index skip = excludeSelf ? i : ~Index(0);
         Index found = 0;
         if (cand) {
           for (Index j0 = 0; j0 < cand->count; j0 += kScan)
             found += scanBuffer(*cand, j0, std::min(cand->count, j0 + kScan), xi, h2, skip, advanced(out, found));
           if (!direct) {
-            if (cursor + found * width + kSlack > limit) {
+            if (cursor + entriesOf(found, word) + kSlack > limit) {
               overflow = true;
               return;
             }
-            std::copy_n(spare.data(), found * width, entries_.data() + cursor);
+            std::copy_n(spare.data(), entriesOf(found, word), entries_.data() + cursor);
           }
         } else {
           grid.forEachNeighborRow(xi, [&](Index r0, Index r1) {
@@ -468,7 +470,7 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
         start_[i] = cursor;
         count_[i] = found;
         base_[i] = word;
-        cursor += found * width;
+        cursor += entriesOf(found, word);
       }
     });
     if (overflow) return kOverflow;
@@ -516,15 +518,14 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
           for (Index r = r0; r < r1; ++r) {
             Index need = 0, widest = 0;
             forEachCell(redo[r], buf, [&](Index c, const CandidateBuffer* cand) {
-              const bool cellWide =
-                  cand && cand->count > 0 && (baseWord(cand->index[0], cand->index[cand->count - 1] + 1) & kWide);
               for (Index i = qs[c]; i < qs[c + 1]; ++i) {
                 const Index skip = excludeSelf ? i : ~Index(0);
-                const Index width = (cand ? cellWide : (rowWord(grid, query[i], cs) & kWide) != 0) ? 2 : 1;
-                need += width * (cand ? countWithin(*cand, query[i], h2, skip)
-                                      : countWithin(grid, h2, query[i], targets, cs) - (excludeSelf ? 1 : 0));
+                const Index word = listWord(grid, query[i], cs, cand);
+                need += entriesOf(cand ? countWithin(*cand, query[i], h2, skip)
+                                       : countWithin(grid, h2, query[i], targets, cs) - (excludeSelf ? 1 : 0),
+                                  word);
                 // Scans of the rows (cells too full to buffer) need room for all their candidates.
-                if (!cand) widest = std::max(widest, rowCandidates(grid, query[i], cs) * width);
+                if (!cand) widest = std::max(widest, entriesOf(rowCandidates(grid, query[i], cs), word));
               }
             });
             groupUsed_[redo[r]] = need + widest + kSlack;

@@ -29,6 +29,13 @@ namespace mixsph {
 class NeighborRange {
  public:
   using Entry = std::uint16_t;
+  // The neighbour stored at e: base + the entry, or (wide) the whole index in two entries.
+  static Index decode(const Entry* e, Index base, bool wide) {
+    if (!wide) return base + Index(*e);
+    Index j;
+    std::memcpy(&j, e, sizeof j);
+    return j;
+  }
   class iterator {
    public:
     using value_type = Index;
@@ -36,12 +43,7 @@ class NeighborRange {
     using iterator_concept = std::forward_iterator_tag;
     iterator() = default;
     iterator(const Entry* p, Index base, int stride) : p_(p), base_(base), stride_(stride) {}
-    Index operator*() const {
-      if (stride_ == 1) return base_ + Index(*p_);
-      Index j;
-      std::memcpy(&j, p_, sizeof j);
-      return j;
-    }
+    Index operator*() const { return decode(p_, base_, stride_ == 2); }
     iterator& operator++() {
       p_ += stride_;
       return *this;
@@ -76,8 +78,10 @@ class NeighborList {
  public:
   using Entry = NeighborRange::Entry;
   static constexpr int kPadding = 8;
-  // A narrow list's neighbours lie in [base, base + kNarrowSpan).
+  // A narrow list's neighbours lie in [base, base + kNarrowSpan). A list's base word is its
+  // base, with kWideBit set if the list is wide.
   static constexpr Index kNarrowSpan = Index(1) << 16;
+  static constexpr Index kWideBit = Index(1) << 31;
 
   // Neighbours of the query points among the targets. Targets must be sorted by cell of
   // `grid` with `targetCellStart` their cell ranges. With `excludeSelf`, query i and target
@@ -138,11 +142,10 @@ class NeighborList {
   // The vectorised scan stores whole registers of 16 indices, running up to 16 indices (32
   // entries, wide) past a list's end; every region keeps that much room after its last list.
   static constexpr Index kSlack = 32;
-  static constexpr Index kWideBit = Index(1) << 31;
   // Room for `entries`, with the current contents kept or not.
   void reserve(std::size_t entries, bool keep);
 
-  std::vector<Index> start_, count_, base_, segments_;  // base_: the base, with kWideBit if wide
+  std::vector<Index> start_, count_, base_, segments_;  // base_: base words
   std::vector<Entry> entries_ = std::vector<Entry>(kSlack, 0);
   Index used_ = 0;
   // buildSorted's groups of cells: entries and queries of each the last time, this time's

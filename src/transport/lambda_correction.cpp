@@ -83,11 +83,7 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
       });
     });
   } else {
-    dispatchPhaseCount(K, [&](auto KC) {
-      forEachParticle(policy, n, [&](Index i) {
-        negative_[i] = predictParticle<KC>(in, kernel, i, one, &alphaNext[std::size_t(i) * K]);
-      });
-    });
+    predictUnscaled(policy, in, alphaNext, negative_);
   }
   // The negative particles, in increasing order (the same for any thread count).
   auto collectNegatives = [&] {

@@ -33,13 +33,15 @@ std::unique_ptr<TransportScheme> makeTransportScheme(const TransportParams& para
   return nullptr;
 }
 
-void predictUnscaled(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext) {
+void predictUnscaled(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
+                     std::span<std::uint8_t> negative) {
   const Index K = in.phases;
   const CubicSplineKernel kernel = *in.kernel;
+  const bool flag = !negative.empty();
   dispatchPhaseCount(K, [&](auto KC) {
     forEachParticle(policy, in.x.size(), [&](Index i) {
-      predictParticle<KC>(
-          in, kernel, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K]);
+      const bool any = predictParticle<KC>(in, kernel, i, [](Index) { return Real(1); }, &alphaNext[std::size_t(i) * K]);
+      if (flag) negative[i] = any;
     });
   });
 }

@@ -2,6 +2,7 @@
 // SPEC section 3 / the paper's Algorithm 2: phase transport by pairwise fluxes, with one of
 // three ways of keeping fractions non-negative, then clamping and normalisation.
 
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
@@ -32,8 +33,10 @@ class TransportScheme {
 
 std::unique_ptr<TransportScheme> makeTransportScheme(const TransportParams& params);
 
-// Eq. 20 with lambda_ij = 1 for every particle: alpha~ = alpha^n + dt sum_j (T_m + T_d).
-void predictUnscaled(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext);
+// Eq. 20 with lambda_ij = 1 for every particle: alpha~ = alpha^n + dt sum_j (T_m + T_d). If
+// `negative` is given, it flags per particle whether a prediction is negative.
+void predictUnscaled(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
+                     std::span<std::uint8_t> negative = {});
 
 // Phase transport of one step: the chosen scheme's prediction, then the last lines of
 // Algorithm 2: negatives (and, for the old fix, values above 1) clamped, each particle's
