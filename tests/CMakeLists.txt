@@ -2,6 +2,7 @@
 # (labels: physics). Slow scenarios are labelled slow and left out of the default run.
 
 mixsph_test(test_kernel unit test_kernel.cpp)
+mixsph_test(test_parallel unit test_parallel.cpp)
 mixsph_test(test_neighbors unit test_neighbors.cpp)
 mixsph_test(test_forces unit test_forces.cpp)
 mixsph_test(test_transport unit test_transport.cpp)

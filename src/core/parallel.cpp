@@ -15,4 +15,20 @@ int resolvedThreadCount(const ExecutionPolicy& policy) {
 #endif
 }
 
+int teamThread() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+int teamSize() {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+
 }  // namespace mixsph

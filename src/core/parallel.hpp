@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/vec3.hpp"
@@ -21,13 +23,56 @@ struct ExecutionPolicy {
 };
 
 int resolvedThreadCount(const ExecutionPolicy& policy);
+// Inside a parallel region: this thread's number and the team's size.
+int teamThread();
+int teamSize();
 
-// fn(i) for i in [0, n), static schedule.
+// Which particles a thread takes: thread t of `threads` owns the contiguous range
+// [n t / threads, n (t + 1) / threads). Every particle loop below splits its work by this one
+// rule (a loop over segments or blocks by where they begin), so what a thread writes in one
+// stage it mostly reads again in the next from its own core's caches. Split another way (the
+// neighbour search handing out cell groups dynamically), each core fetched lines the other had
+// just written: on unmixing.json the search ran 1.25 times faster on two threads than on one,
+// against 1.6 to 1.9 times split by this rule.
+struct ThreadRange {
+  Index begin, end;
+};
+inline ThreadRange ownedRange(Index n, int threads, int t) {
+  const auto at = [&](int k) { return Index(std::uint64_t(n) * std::uint64_t(k) / std::uint64_t(threads)); };
+  return {at(t), at(t + 1)};
+}
+
+// fn(t, threads) once on each thread of a team of resolvedThreadCount(policy).
+template <class Fn>
+void onEachThread(const ExecutionPolicy& policy, Fn&& fn) {
+  const int threads = resolvedThreadCount(policy);
+#pragma omp parallel num_threads(threads)
+  fn(teamThread(), teamSize());
+}
+
+// fn(i) for i in [0, n), each thread over its own range (ownedRange).
 template <class Fn>
 void forEachParticle(const ExecutionPolicy& policy, Index n, Fn&& fn) {
-  const int threads = resolvedThreadCount(policy);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (Index i = 0; i < n; ++i) fn(i);
+  onEachThread(policy, [&](int t, int threads) {
+    const ThreadRange r = ownedRange(n, threads, t);
+    for (Index i = r.begin; i < r.end; ++i) fn(i);
+  });
+}
+
+// fn(s) for the segments s of particles [start[s], start[s + 1]), s < start.size() - 1, with
+// `start` increasing: each thread takes the segments that begin in its range, in order, so the
+// split goes by particles however unevenly the segments are filled.
+template <class Fn>
+void forEachSegment(const ExecutionPolicy& policy, std::span<const Index> start, Fn&& fn) {
+  if (start.size() < 2) return;
+  const Index n = start.back();
+  onEachThread(policy, [&](int t, int threads) {
+    const ThreadRange r = ownedRange(n, threads, t);
+    // Segments that begin at n (empty ones at the end) go to the last thread.
+    const auto first = std::lower_bound(start.begin(), start.end() - 1, r.begin);
+    const auto last = t + 1 == threads ? start.end() - 1 : std::lower_bound(start.begin(), start.end() - 1, r.end);
+    for (auto s = first; s < last; ++s) fn(Index(s - start.begin()));
+  });
 }
 
 // Fixed block size for reductions; part of the contract that makes them reproducible.
@@ -37,10 +82,23 @@ inline Index blockCount(Index n, Index block = kReductionBlock) {
   return (n + block - 1) / block;
 }
 
-// fn(begin, end, b) for the blocks b = [b*block, min(n, (b+1)*block)), dynamic schedule
-// (blocks may differ in cost), each block run by one thread.
+// fn(begin, end, b) for the blocks b = [b*block, min(n, (b+1)*block)), each block run by
+// one thread: the thread whose range (ownedRange) the block begins in.
 template <class Fn>
 void forEachBlock(const ExecutionPolicy& policy, Index n, Fn&& fn, Index block = kReductionBlock) {
+  const Index blocks = blockCount(n, block);
+  onEachThread(policy, [&](int t, int threads) {
+    const ThreadRange r = ownedRange(n, threads, t);
+    const Index b1 = t + 1 == threads ? blocks : blockCount(r.end, block);
+    for (Index b = blockCount(r.begin, block); b < b1; ++b) fn(b * block, std::min(n, (b + 1) * block), b);
+  });
+}
+
+// The same with the blocks handed out one at a time to whichever thread is free: for work
+// whose cost differs widely from block to block and that does not touch particle data
+// (image tiles), or for a few blocks.
+template <class Fn>
+void forEachBlockDynamic(const ExecutionPolicy& policy, Index n, Fn&& fn, Index block = kReductionBlock) {
   const Index blocks = blockCount(n, block);
   const int threads = resolvedThreadCount(policy);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)

@@ -100,12 +100,9 @@ inline void forEachNeighborLane(const NeighborList& list, Index i, Body&& body) 
 template <class Fn>
 void forEachParticleBySegment(const ExecutionPolicy& policy, const NeighborList& list, Fn&& fn) {
   const std::span<const Index> seg = list.segments();
-  forEachBlock(
-      policy, Index(seg.size()) - 1,
-      [&](Index s0, Index s1, Index) {
-        for (Index i = seg[s0]; i < seg[s1]; ++i) fn(i);
-      },
-      1);
+  forEachSegment(policy, seg, [&](Index s) {
+    for (Index i = seg[s]; i < seg[s + 1]; ++i) fn(i);
+  });
 }
 
 inline Real laneSum(const Real (&v)[kLanes]) {

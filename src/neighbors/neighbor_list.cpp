@@ -493,14 +493,15 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
   }
   groupRegion_[groups] = total;
   reserve(std::size_t(total) + kSlack, false);
-  forEachBlock(
-      policy, groups,
-      [&](Index g0, Index g1, Index) {
-        CandidateBuffer buf;
-        for (Index g = g0; g < g1; ++g)
-          groupUsed_[g] = queriesOf(g) > 0 ? fillGroup(g, groupRegion_[g], groupRegion_[g + 1], buf) : 0;
-      },
-      1);
+  // A group's lists share its region: the groups are the segments, and the threads take them
+  // by the particles they hold, as the passes that read the lists do.
+  segments_.resize(std::size_t(groups) + 1);
+  for (Index g = 0; g < groups; ++g) segments_[g] = qs[cellsOf(g).first];
+  segments_[groups] = n;
+  forEachSegment(policy, segments_, [&](Index g) {
+    CandidateBuffer buf;
+    groupUsed_[g] = queriesOf(g) > 0 ? fillGroup(g, groupRegion_[g], groupRegion_[g + 1], buf) : 0;
+  });
 
   // Groups that outgrew their regions: counted exactly, given regions after the others (in
   // group order, whatever the thread count) and filled again. If those do not fit the
@@ -511,7 +512,7 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
   for (Index g = 0; g < groups; ++g)
     if (groupUsed_[g] == kOverflow) redo[redoCount++] = g;
   auto sizeRedoGroups = [&] {  // each redo group's exact need, with room for the scans
-    forEachBlock(
+    forEachBlockDynamic(
         policy, redoCount,
         [&](Index r0, Index r1, Index) {
           CandidateBuffer buf;
@@ -553,7 +554,7 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
       total += groupUsed_[redo[r]];
     }
     redoBegin[redoCount] = total;
-    forEachBlock(
+    forEachBlockDynamic(
         policy, redoCount,
         [&](Index r0, Index r1, Index) {
           CandidateBuffer buf;
@@ -565,9 +566,6 @@ void NeighborList::buildSorted(const ExecutionPolicy& policy, const UniformGrid&
         throw std::logic_error("neighbour search: a group's lists outgrew their exact count");
   }
   for (Index g = 0; g < groups; ++g) groupQueries_[g] = queriesOf(g);
-  segments_.resize(std::size_t(groups) + 1);  // a group's lists share its region
-  for (Index g = 0; g < groups; ++g) segments_[g] = qs[cellsOf(g).first];
-  segments_[groups] = n;
   used_ = total;
   std::fill_n(entries_.data() + used_, kSlack, Entry(0));
 }

@@ -254,7 +254,7 @@ Image renderFrame(const FrameData& frame, const RenderScene& scene, const Render
   Image image(W, H);
   const std::vector<Segment> segments = wallSegments(scene, view, zNear);
   const TileInputs in{settings, view, splats, entries, tileStart, segments, float(r), tilesX};
-  forEachBlock(
+  forEachBlockDynamic(
       settings.policy, Index(T),
       [&](Index begin, Index end, Index) {
         for (Index t = begin; t < end; ++t) renderTile(int(t), in, image);
