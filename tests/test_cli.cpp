@@ -146,3 +146,26 @@ TEST(Cli, CheckPrintsTheResolvedScene) {
   const Json resolved = Json::parse(r.output);
   EXPECT_EQ(resolved["model"]["transport"]["max_iterations"], 2);
 }
+
+TEST(Cli, BenchPrintsOneRowWithMemoryByPart) {
+  const Outcome r = runProgram("bench " + writeScene("tiny.json", kTiny) + " --steps 3 --warmup 1 --threads 1 --json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Json row = Json::parse(r.output);
+  EXPECT_EQ(row["case"], "tiny");
+  EXPECT_EQ(row["steps"], 3);
+  for (const char* stage : {"neighbors_ms", "density_ms", "momentum_ms", "transport_ms"})
+    EXPECT_GT(row[stage].get<double>(), 0.0) << stage;
+  // The parts add up to the solver's total, and each holds something.
+  double sum = 0;
+  for (const char* part : {"fields", "fluid_neighbors", "walls", "transport", "sort"}) {
+    const double b = row["solver_bytes_per_particle_by_part"][part].get<double>();
+    EXPECT_GT(b, 0.0) << part;
+    sum += b;
+  }
+  EXPECT_NEAR(sum, row["solver_bytes_per_particle"].get<double>(), 1e-9 * sum);
+  // Two phases: x, u, rho_m, id, rho, p (one each), two fractions and phase velocities, the
+  // force and the next fractions: 92 bytes of fields per particle in float.
+  if (row["precision"] == "float") {
+    EXPECT_DOUBLE_EQ(row["solver_bytes_per_particle_by_part"]["fields"].get<double>(), 92.0);
+  }
+}

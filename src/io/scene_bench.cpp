@@ -46,6 +46,7 @@ schema::Json benchScene(const Scene& scene, const std::string& source, const Ben
   }
   const double n = solver.particleCount();
   const double msStep = median(st);
+  const MixtureSolver::MemoryUse mem = solver.memoryUse();
   return {{"case", sim.scene().name},
           {"N", solver.particleCount()},
           {"boundary_particles", solver.walls().particleCount()},
@@ -59,7 +60,13 @@ schema::Json benchScene(const Scene& scene, const std::string& source, const Ben
           {"sec_per_frame", msStep * double(stepsPerFrame(sim.scene())) / 1e3},
           {"steps_per_frame", stepsPerFrame(sim.scene())},
           {"peak_rss_bytes_per_particle", (peakRssBytes() - rssBefore) / n},
-          {"solver_bytes_per_particle", double(solver.allocatedBytes()) / n},
+          {"solver_bytes_per_particle", double(mem.total()) / n},
+          {"solver_bytes_per_particle_by_part",
+           {{"fields", double(mem.fields) / n},
+            {"fluid_neighbors", double(mem.neighbors) / n},
+            {"walls", double(mem.walls) / n},
+            {"transport", double(mem.transport) / n},
+            {"sort", double(mem.sort) / n}}},
           {"threads", resolvedThreadCount(solver.policy())},
           {"steps", settings.steps},
           {"from_time", settings.from},

@@ -276,8 +276,9 @@ void MixtureSolver::changeParams(const SolverParams& params) {
   steps_ = std::uint64_t(std::llround(t / params_.timeStep));
 }
 
-std::size_t MixtureSolver::allocatedBytes() const {
-  return store_.allocatedBytes() + neighbors_.allocatedBytes() + walls_->allocatedBytes();
+MixtureSolver::MemoryUse MixtureSolver::memoryUse() const {
+  return {store_.allocatedBytes(), neighbors_.allocatedBytes(), walls_->allocatedBytes(), transport_.allocatedBytes(),
+          sort_.allocatedBytes() + healthScratch_.capacity() * sizeof(Index)};
 }
 
 }  // namespace mixsph

@@ -81,8 +81,13 @@ class MixtureSolver {
   Index removedParticles() const { return removed_; }
   const StageTimes& lastStepTimes() const { return times_; }
   const TransportReport& lastTransport() const { return transportReport_; }
-  // Bytes allocated by the solver (fields, neighbour lists, sort and walls).
-  std::size_t allocatedBytes() const;
+  // Bytes the solver holds between steps, by part.
+  struct MemoryUse {
+    std::size_t fields, neighbors, walls, transport, sort;
+    std::size_t total() const { return fields + neighbors + walls + transport + sort; }
+  };
+  MemoryUse memoryUse() const;
+  std::size_t allocatedBytes() const { return memoryUse().total(); }
 
   // Mutable access for scene set-up and tests (e.g. imposing a velocity).
   FieldStore& mutableStore() { return store_; }

@@ -30,6 +30,9 @@ class CellSort {
   Index removedCount() const { return Index(key_.size()) - kept_; }
   // Particles of cell c are [cellStart()[c], cellStart()[c+1]) in the new order.
   std::span<const Index> cellStart() const { return cellStart_; }
+  std::size_t allocatedBytes() const {
+    return (key_.capacity() + order_.capacity() + cellStart_.capacity()) * sizeof(Index);
+  }
 
  private:
   std::vector<Index> key_, order_, cellStart_;

@@ -29,6 +29,8 @@ class TransportScheme {
                        TransportReport& report) = 0;
   // Whether fractions above 1 are clamped too before normalising (the old fix does).
   virtual bool clampsAboveOne() const { return false; }
+  // Bytes the scheme keeps between steps.
+  virtual std::size_t allocatedBytes() const { return 0; }
 };
 
 std::unique_ptr<TransportScheme> makeTransportScheme(const TransportParams& params);
@@ -47,6 +49,7 @@ class PhaseTransport {
 
   // Writes alpha^{n+1} (K per particle) into alphaNext.
   TransportReport transport(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext);
+  std::size_t allocatedBytes() const { return scheme_->allocatedBytes() + partials_.capacity() * sizeof(Partial); }
 
  private:
   struct Partial {
