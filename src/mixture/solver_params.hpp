@@ -40,7 +40,7 @@ struct DragParams {
 struct TransportParams {
   TransportCorrection correction = TransportCorrection::Lambda;
   int maxIterations = 2;   // lambda updates per step (the paper's max_iter = 2)
-  bool keepFluxes = true;  // lambda: keep the first prediction's fluxes (memory) or evaluate them again
+  bool keepFluxes = false;  // lambda: keep the first prediction's fluxes (memory) or evaluate them again
 };
 
 struct SolverParams {

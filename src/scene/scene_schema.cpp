@@ -50,9 +50,10 @@ Object<Scene> buildSceneSchema() {
       .integer("max_iterations", &TransportParams::maxIterations,
                {.doc = "Lambda updates per step (the paper's max_iter).", .min = 0, .max = 100})
       .boolean("keep_fluxes", &TransportParams::keepFluxes,
-               {.doc = "Lambda: keep every pair's fluxes from the first prediction for the corrections (2 B per "
-                       "pair and phase, about 60 B per particle), or evaluate them again (slower where many "
-                       "particles go negative)."});
+               {.doc = "Lambda: evaluate the pairs' fluxes again in each correction (the default), or keep them "
+                       "from the first prediction, in 16 bits (about 60 B more per particle; the transport is about "
+                       "a quarter faster where a third of the particles go negative, as in a splash, and the "
+                       "rounding costs some conservation)."});
 
   Object<SolverParams> model("the mixture model and its numerics");
   model

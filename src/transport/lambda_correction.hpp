@@ -12,11 +12,13 @@
 // A new prediction is the last one plus a sum over the pairs whose lambda_ij changed:
 // alpha~_i += dt sum_j (lambda_ij' - lambda_ij) T_ij, over the groups of neighbours in which
 // one was updated. The fluxes T_ij of that sum are either
-//   - kept from the first prediction (keepFluxes, the default): K-1 per pair in 16 bits, 2 B
-//     per pair and phase, read back with no kernel evaluated; their rounding (2^-9 relative)
-//     touches only the corrections; or
-//   - evaluated again: no memory, but in a splash, where a third of the particles go
-//     negative, each round costs about another prediction.
+//   - evaluated again (the default): no memory, and a first prediction as cheap as one
+//     without correction; but in a splash, where a third of the particles go negative, each
+//     round costs about another prediction; or
+//   - kept from the first prediction (keepFluxes): K-1 per pair in 16 bits, 2 B per pair and
+//     phase (some 60 B per particle), read back with no kernel evaluated; their rounding
+//     (2^-9 relative) touches only the corrections, but leaves some particles slightly
+//     negative, whose clamping shows in the volumes.
 // Either way both particles of a pair use the same value with opposite signs (a kept flux
 // rounds symmetrically; pairFlux is exactly antisymmetric), so the correction conserves every
 // phase exactly.
@@ -34,7 +36,7 @@ class LambdaCorrection final : public TransportScheme {
   // 2 bytes a flux instead of 4 (the correction's largest buffer), with float's range.
   using KeptFlux = BFloat16;
 
-  explicit LambdaCorrection(int maxIterations, bool keepFluxes = true)
+  explicit LambdaCorrection(int maxIterations, bool keepFluxes = false)
       : maxIterations_(maxIterations), keepFluxes_(keepFluxes) {}
   void predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
                TransportReport& report) override;
