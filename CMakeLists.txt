@@ -42,12 +42,14 @@ target_compile_options(mixsph_options INTERFACE -fno-math-errno)
 target_link_libraries(mixsph_options INTERFACE OpenMP::OpenMP_CXX)
 target_include_directories(mixsph_options INTERFACE ${PROJECT_SOURCE_DIR}/src)
 
-# What the build was made with, recorded beside every run.
-execute_process(COMMAND git describe --always --dirty --tags WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE MIXSPH_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT MIXSPH_GIT_DESCRIBE)
-  set(MIXSPH_GIT_DESCRIBE "unknown")
-endif()
+# What the build was made with, recorded beside every run. The commit is looked up at every
+# build (cmake/build_commit.cmake), the rest when configuring.
+set(MIXSPH_BUILD_COMMIT ${PROJECT_BINARY_DIR}/generated/build_commit.cpp)
+add_custom_target(mixsph_build_commit
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${MIXSPH_BUILD_COMMIT}
+                          -P ${PROJECT_SOURCE_DIR}/cmake/build_commit.cmake
+                  BYPRODUCTS ${MIXSPH_BUILD_COMMIT}
+                  COMMENT "Recording the source's commit")
 if(MIXSPH_DOUBLE)
   set(MIXSPH_PRECISION "double")
 else()
@@ -56,8 +58,10 @@ endif()
 configure_file(src/core/build_info.cpp.in ${PROJECT_BINARY_DIR}/generated/build_info.cpp @ONLY)
 
 # One library per module, in dependency order.
-add_library(mixsph_core STATIC src/core/parallel.cpp ${PROJECT_BINARY_DIR}/generated/build_info.cpp)
+add_library(mixsph_core STATIC src/core/parallel.cpp ${PROJECT_BINARY_DIR}/generated/build_info.cpp
+                               ${MIXSPH_BUILD_COMMIT})
 target_link_libraries(mixsph_core PUBLIC mixsph_options)
+add_dependencies(mixsph_core mixsph_build_commit)
 
 add_library(mixsph_neighbors STATIC src/neighbors/cell_sort.cpp src/neighbors/neighbor_list.cpp)
 target_link_libraries(mixsph_neighbors PUBLIC mixsph_core)
