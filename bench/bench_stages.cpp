@@ -145,8 +145,8 @@ void BM_TransportNone(benchmark::State& state) {
   report(state, s.particleCount());
 }
 
-// The lambda correction on `in`; keep: the first prediction's fluxes kept for the corrections
-// (the default), or evaluated again.
+// The lambda correction on `in`; keep: the first prediction's fluxes kept for the corrections,
+// or evaluated again (the default).
 void timeLambda(benchmark::State& state, const MixtureSolver& s, const TransportInputs& in, bool keep) {
   std::vector<Real> next(in.alpha.size());
   LambdaCorrection lambda(2, keep);

@@ -59,6 +59,15 @@ void expectSameLists(const NeighborList& a, const NeighborList& b, const std::st
   for (Index i = 0; i < a.size(); ++i) ASSERT_TRUE(std::ranges::equal(a[i], b[i])) << what << ", particle " << i;
 }
 
+// The self lists of a sorted set (a particle is not its own neighbour), built into `one` on
+// one thread and into `two` on two, which must agree list by list.
+void buildSortedOnOneAndTwoThreads(NeighborList& one, NeighborList& two, const UniformGrid& grid, Real h,
+                                   const SortedSet& s, const std::string& what) {
+  one.buildSorted({}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
+  two.buildSorted(ExecutionPolicy{2}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
+  expectSameLists(one, two, "two threads, " + what);
+}
+
 }  // namespace
 
 // Any number of threads, sorting fresh or re-sorting moved particles, gives the one stable
@@ -281,15 +290,11 @@ TEST(NeighborList, SortedBuildEqualsBruteForceIncludingOverfullNeighbourhoods) {
   const Real h = 0.04f;
   const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(0.3, 0.3, 0.3), h);
   const SortedSet s = sortByCell(grid, Box{{0, 0, 0}, {0.3, 0.3, 0.3}}, x);
-  NeighborList list;
-  list.buildSorted({}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
+  NeighborList list, two;
+  buildSortedOnOneAndTwoThreads(list, two, grid, h, s, "overfull");
   EXPECT_EQ(fromList(list, s.id), bruteForce(x, h));
   for (Index i = 0; i < list.size(); ++i) EXPECT_TRUE(std::is_sorted(list[i].begin(), list[i].end()));
-  // Two threads give the same lists.
-  NeighborList two;
-  two.buildSorted(ExecutionPolicy{2}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
   for (Index i = 0; i < list.size(); ++i) ASSERT_EQ(list.first(i), two.first(i));
-  expectSameLists(list, two, "two threads");
 }
 
 TEST(NeighborList, SortedBuildAgainstAnotherSortedSet) {
@@ -332,12 +337,10 @@ TEST(NeighborList, SortedRebuildsStayExactAsTheParticlesMove) {
     if (round == 3)
       for (Vec3& p : x) p = {u(rng), u(rng), u(rng)};
     const SortedSet s = sortByCell(grid, box, x);
-    list.buildSorted({}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
-    two.buildSorted(ExecutionPolicy{2}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
+    buildSortedOnOneAndTwoThreads(list, two, grid, h, s, "round " + std::to_string(round));
     const auto expected = bruteForce(x, h);
     ASSERT_EQ(fromList(list, s.id), expected) << "round " << round;
     EXPECT_EQ(list.pairCount(), expected.size()) << "round " << round;  // no pair twice
-    expectSameLists(list, two, "two threads, round " + std::to_string(round));
     expectLanesMatchLists(list, s.x.size());
   }
 }
@@ -359,15 +362,13 @@ TEST(NeighborList, ListsSpanningMoreThanSixteenBitsAreWideAndExact) {
     if (round == 1)  // move every particle a little: the regions of the last build are reused
       for (Vec3& p : x) p = {std::min(p.x * Real(1.01), Real(1.8)), p.y, p.z};
     const SortedSet s = sortByCell(grid, box, x);
-    sorted.buildSorted({}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
-    two.buildSorted(ExecutionPolicy{2}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
+    buildSortedOnOneAndTwoThreads(sorted, two, grid, h, s, "round " + std::to_string(round));
     NeighborList rows;
     rows.build({}, grid, h, s.x.view(), s.x.view(), s.cellStart, true);
     EXPECT_GT(sorted.wideCount(), 10000u) << "round " << round;
     EXPECT_LT(sorted.wideCount(), sorted.size() - 10000u) << "round " << round;
     EXPECT_GT(rows.wideCount(), 10000u);
     expectSameLists(sorted, rows, "rows, round " + std::to_string(round));
-    expectSameLists(sorted, two, "two threads, round " + std::to_string(round));
     expectLanesMatchLists(sorted, s.x.size());
     expectLanesMatchLists(rows, s.x.size());
     // Against all targets, for some particles of each kind (pairs within rounding of h aside).

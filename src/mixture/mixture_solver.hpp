@@ -87,7 +87,6 @@ class MixtureSolver {
     std::size_t total() const { return fields + neighbors + walls + transport + sort; }
   };
   MemoryUse memoryUse() const;
-  std::size_t allocatedBytes() const { return memoryUse().total(); }
 
   // Mutable access for scene set-up and tests (e.g. imposing a velocity).
   FieldStore& mutableStore() { return store_; }
