@@ -73,6 +73,17 @@ target_compile_options(mixsph_neighbors PRIVATE -ffp-contract=off)
 add_library(mixsph_particles STATIC src/particles/field_store.cpp)
 target_link_libraries(mixsph_particles PUBLIC mixsph_core)
 
+# Shapes (primitives, solids of revolution, OBJ meshes) and their sampling into fluid lattices
+# and wall shells. tinyobjloader stays inside (src/geometry/obj_file.cpp).
+find_package(tinyobjloader REQUIRED)
+add_library(mixsph_geometry STATIC src/geometry/transform.cpp src/geometry/shape.cpp src/geometry/primitives.cpp
+                                   src/geometry/transformed_shape.cpp src/geometry/revolution_shape.cpp
+                                   src/geometry/obj_file.cpp src/geometry/mesh_topology.cpp
+                                   src/geometry/triangle_bvh.cpp src/geometry/mesh_pseudonormals.cpp
+                                   src/geometry/triangle_mesh.cpp src/geometry/lattice_fill.cpp
+                                   src/geometry/shell_sampling.cpp)
+target_link_libraries(mixsph_geometry PUBLIC mixsph_core PRIVATE tinyobjloader::tinyobjloader)
+
 add_library(mixsph_boundaries STATIC src/boundaries/boundary_particles.cpp src/boundaries/akinci_boundary.cpp
                                      src/boundaries/wall_sampling.cpp)
 target_link_libraries(mixsph_boundaries PUBLIC mixsph_neighbors)

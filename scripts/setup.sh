@@ -13,6 +13,7 @@ packages=(
   gnuplot-nox                   # mixsph plot, experiments
   libpng-dev                    # mixsph render
   python3-vtk9                  # tests read .vtu frames back with VTK's reader
+  libtinyobjloader-dev          # OBJ meshes (src/geometry)
 )
 
 missing=()
