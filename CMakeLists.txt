@@ -84,12 +84,13 @@ add_library(mixsph_geometry STATIC src/geometry/transform.cpp src/geometry/shape
                                    src/geometry/shell_sampling.cpp)
 target_link_libraries(mixsph_geometry PUBLIC mixsph_core PRIVATE tinyobjloader::tinyobjloader)
 
-add_library(mixsph_boundaries STATIC src/boundaries/boundary_particles.cpp src/boundaries/akinci_boundary.cpp
+add_library(mixsph_boundaries STATIC src/boundaries/boundary_particles.cpp src/boundaries/particle_walls.cpp
                                      src/boundaries/wall_sampling.cpp)
 target_link_libraries(mixsph_boundaries PUBLIC mixsph_neighbors)
 
 add_library(mixsph_transport STATIC src/transport/phase_transport.cpp src/transport/lambda_correction.cpp
-                                    src/transport/old_fix.cpp)
+                                    src/transport/outflow_limiter.cpp src/transport/old_fix.cpp
+                                    src/transport/momentum_carry.cpp)
 target_link_libraries(mixsph_transport PUBLIC mixsph_neighbors mixsph_particles)
 
 add_library(mixsph_mixture STATIC src/mixture/mixture_solver.cpp src/mixture/density_pressure.cpp
@@ -98,11 +99,11 @@ add_library(mixsph_mixture STATIC src/mixture/mixture_solver.cpp src/mixture/den
 target_link_libraries(mixsph_mixture PUBLIC mixsph_transport mixsph_boundaries mixsph_particles)
 
 add_library(mixsph_scene STATIC src/scene/schema.cpp src/scene/scene_schema.cpp src/scene/scene_loader.cpp
-                                src/scene/scene_builder.cpp)
+                                src/scene/scene_builder.cpp src/scene/initial_fluid.cpp)
 target_link_libraries(mixsph_scene PUBLIC mixsph_mixture nlohmann_json::nlohmann_json)
 
 add_library(mixsph_io STATIC src/io/gnuplot.cpp src/io/id_order.cpp src/io/ply_writer.cpp src/io/scene_bench.cpp src/io/stats_writer.cpp src/io/run_output.cpp src/io/simulation.cpp
-                             src/io/atomic_file.cpp)
+                             src/io/atomic_file.cpp src/io/energy_watch.cpp)
 target_link_libraries(mixsph_io PUBLIC mixsph_scene)
 
 add_library(mixsph_app STATIC app/run_command.cpp app/bench_command.cpp app/scene_commands.cpp app/progress.cpp)

@@ -43,7 +43,7 @@ Command addExperimentCommand(CLI::App& app) {
   cmd->add_option("name", args->name, help)->required();
   cmd->add_option("--out,-o", args->out, "Output folder (CSV, PNG plots, report.md)")->required();
   cmd->add_flag("--quick", args->quick, "Reduced sizes (the tests' settings): minutes instead of tens of them");
-  cmd->add_option("--end-time", args->endTime, "Simulated time of the scene runs (correction, unmixing)")
+  cmd->add_option("--end-time", args->endTime, "Simulated time of the paper scenes' runs (correction: its two-phase dam break; unmixing)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--scenes", args->scenes, "Folder of the shipped scenes")->capture_default_str();
   cmd->add_option("--threads", args->threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);

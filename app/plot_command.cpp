@@ -1,6 +1,7 @@
 // mixsph plot: PNG plots of the statistics (stats.csv, io/stats_writer.hpp) of one run or of
 // several side by side, drawn by gnuplot: the per-phase relative volume error on a log scale
-// (the paper's Fig. 11), the density error and the wall-clock time per step by stage.
+// (the paper's Fig. 11), the density error, the wall-clock time per step by stage and the
+// kinetic, potential and total energy.
 
 #include <cstdio>
 #include <filesystem>
@@ -32,7 +33,8 @@ struct RunStats {
   std::string csv, folderName, sceneName;
   std::vector<std::string> phaseNames;  // from scene.json; "phase k" where it says nothing
   StatsTable table;
-  std::string label;  // in the legend
+  std::string label;       // in the legend
+  bool hasEnergy = false;  // stats.csv written before the energy columns has none
 };
 
 // The JSON of a file beside the statistics, or null: names are a nicety, not a requirement.
@@ -52,6 +54,7 @@ RunStats readRun(const std::string& dir) {
                            "ms_momentum", "ms_transport", "ms_step"})
     run.table.index(name);
   if (run.table.phaseCount() == 0) run.table.index("volume_rel_error_0");
+  run.hasEnergy = run.table.has("kinetic_energy") && run.table.has("potential_energy");
   // Frame 0 has no steps (and no volume error) to draw: a plot needs a frame after it.
   if (run.table.rows() < 2)
     throw InputError(run.csv, std::to_string(run.table.rows()) + " frames; a plot needs at least two");
@@ -104,6 +107,7 @@ std::pair<int, int> parseSize(const std::string& text) {
 // its colour and the series within it their dash type.
 struct Series {
   std::string column, title;
+  std::string plus;  // if given, the series is column + plus
 };
 void addSeries(Plot& plot, const std::vector<RunStats>& runs, const std::vector<std::vector<Series>>& perRun,
                std::size_t firstRow) {
@@ -117,7 +121,8 @@ void addSeries(Plot& plot, const std::vector<RunStats>& runs, const std::vector<
                             .title = several ? runs[r].label + ": " + series.title : series.title,
                             .color = int(several ? r : s) + 1,
                             .dash = several ? int(s) + 1 : 1,
-                            .firstRow = firstRow});
+                            .firstRow = firstRow,
+                            .yPlusColumn = series.plus.empty() ? 0 : int(runs[r].table.index(series.plus)) + 1});
     }
 }
 
@@ -140,7 +145,7 @@ int plotCommand(const PlotArgs& args) {
   fs::create_directories(out, ec);
   if (ec) throw std::runtime_error("cannot create " + out.string() + ": " + ec.message());
 
-  std::vector<std::vector<Series>> volume, density, stages;
+  std::vector<std::vector<Series>> volume, density, stages, energy;
   for (const RunStats& run : runs) {
     auto& v = volume.emplace_back();
     for (std::size_t k = 0; k < run.phaseNames.size(); ++k)
@@ -151,6 +156,12 @@ int plotCommand(const PlotArgs& args) {
                       {"ms_density", "density"},
                       {"ms_momentum", "momentum"},
                       {"ms_transport", "transport"}});
+    if (run.hasEnergy)
+      energy.push_back({{"kinetic_energy", "kinetic"},
+                        {"potential_energy", "potential"},
+                        {"kinetic_energy", "total", "potential_energy"}});
+    else
+      energy.emplace_back();
   }
   struct Figure {
     const char* file;
@@ -165,14 +176,24 @@ int plotCommand(const PlotArgs& args) {
       {"density_error.png",
        {.title = "Density error over the fluid particles", .xLabel = "time (s)", .yLabel = "ρ_i / ρ_{m,i} - 1"}},
       {"step_time.png", {.title = "Wall-clock time per step, by stage", .xLabel = "time (s)", .yLabel = "ms per step"}},
+      {"energy.png",
+       {.title = "Energy of the fluid (potential above the domain's lowest corner)",
+        .xLabel = "time (s)",
+        .yLabel = "J"}},
   };
   // Frame 0 has no volume error (it is the reference) and no steps to time.
   addSeries(figures[0].plot, runs, volume, 1);
   addSeries(figures[1].plot, runs, density, 0);
   addSeries(figures[2].plot, runs, stages, 1);
+  addSeries(figures[3].plot, runs, energy, 0);
 
   for (const Figure& f : figures) {
     const std::string png = (out / f.file).string();
+    // Only the energy plot can be empty: every run has the other plots' columns (readRun).
+    if (f.plot.lines.empty()) {
+      std::printf("%s not drawn: no run has the kinetic_energy and potential_energy columns\n", png.c_str());
+      continue;
+    }
     if (!drawPlot(f.plot, png, width, height)) return 1;
     std::string legend;
     for (const PlotLine& line : f.plot.lines) legend += (legend.empty() ? "" : ", ") + line.title;

@@ -9,6 +9,11 @@ namespace mixsph {
 
 namespace {
 
+void printWarning(const std::string& message) {
+  std::fprintf(stderr, "mixsph: warning: %s\n", message.c_str());
+  std::fflush(stderr);
+}
+
 std::string line(double t, double end, std::uint64_t step, std::uint64_t total, double wall) {
   const double rate = wall > 0 ? double(step) / wall : 0.0;
   const double eta = rate > 0 ? double(total - step) / rate : 0.0;
@@ -30,6 +35,13 @@ class TerminalProgress final : public ProgressSink {
   void finish() override {
     if (shown_) std::fprintf(stderr, "\n");
   }
+  // Over the progress line, which the next update draws again below it.
+  void warn(const std::string& message) override {
+    if (shown_) std::fprintf(stderr, "\r%-100s\r", "");
+    printWarning(message);
+    shown_ = false;
+    last_ = -1;
+  }
 
  private:
   double last_ = -1;
@@ -44,6 +56,7 @@ class PlainProgress final : public ProgressSink {
     std::fprintf(stderr, "%s\n", line(t, end, step, total, wall).c_str());
   }
   void finish() override {}
+  void warn(const std::string& message) override { printWarning(message); }
 
  private:
   double last_ = 0;
@@ -53,6 +66,7 @@ class NoProgress final : public ProgressSink {
  public:
   void update(double, double, std::uint64_t, std::uint64_t, double) override {}
   void finish() override {}
+  void warn(const std::string& message) override { printWarning(message); }  // quiet is no progress, not silence
 };
 
 }  // namespace

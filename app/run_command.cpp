@@ -1,6 +1,6 @@
 #include <algorithm>
-#include <memory>
 #include <cstdio>
+#include <memory>
 
 #include "app/commands.hpp"
 #include "app/progress.hpp"
@@ -65,7 +65,7 @@ Command addRunCommand(CLI::App& app) {
   cmd->add_option("--set", args->sets, "Override a scene value: path=value (repeatable)");
   cmd->add_option("--format", args->formats, "Frame formats, comma-separated (ply, vtu), replacing output.formats")
       ->delimiter(',');
-  cmd->add_flag("--quiet,-q", args->quiet, "No progress output");
+  cmd->add_flag("--quiet,-q", args->quiet, "No progress output (warnings are still shown)");
   cmd->add_flag("--render", args->render, "Also render each frame to OUT/images/frame_NNNNN.png (as `mixsph render`)");
   return {cmd, [args] { return runCommand(*args); }};
 }

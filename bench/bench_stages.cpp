@@ -10,12 +10,13 @@
 #include <memory>
 #include <random>
 
-#include "boundaries/akinci_boundary.hpp"
+#include "boundaries/particle_walls.hpp"
 #include "mixture/density_pressure.hpp"
 #include "mixture/mixture_solver.hpp"
 #include "mixture/pair_forces.hpp"
 #include "neighbors/cell_sort.hpp"
 #include "transport/lambda_correction.hpp"
+#include "transport/outflow_limiter.hpp"
 
 using namespace mixsph;
 
@@ -50,7 +51,7 @@ std::unique_ptr<MixtureSolver> makeBlock(Index n, TransportCorrection correction
       }
   PhaseTable phases({Phase{"light", 500, {}}, Phase{"heavy", 1000, {}}});
   auto solver =
-      std::make_unique<MixtureSolver>(p, phases, fluid, std::make_unique<AkinciBoundary>(BoundaryParticles()));
+      std::make_unique<MixtureSolver>(p, phases, fluid, std::make_unique<ParticleWalls>(BoundaryParticles()));
   for (int i = 0; i < 3; ++i) solver->step();
   return solver;
 }
@@ -121,25 +122,9 @@ void BM_PairForces(benchmark::State& state) {
   report(state, s.particleCount());
 }
 
-TransportInputs transportInputs(const MixtureSolver& s) {
-  TransportInputs in;
-  const Real h = s.kernel().supportRadius();
-  in.phases = s.phases().count();
-  in.dt = Real(s.params().timeStep);
-  in.V0 = Real(s.params().restVolume());
-  in.diffusion = Real(s.params().diffusion);
-  in.epsH2 = Real(s.params().epsilon) * h * h;
-  in.kernel = &s.kernel();
-  in.neighbors = &s.neighbors();
-  in.x = s.store().get(s.fields().x);
-  in.alpha = s.store().get(s.fields().alpha);
-  in.drift = s.store().get(s.fields().drift);
-  return in;
-}
-
 void BM_TransportNone(benchmark::State& state) {
   MixtureSolver& s = block(Index(state.range(0)));
-  const TransportInputs in = transportInputs(s);
+  const TransportInputs in = s.transportInputs();
   std::vector<Real> next(in.alpha.size());
   for (auto _ : state) predictUnscaled(s.policy(), in, next);
   report(state, s.particleCount());
@@ -159,16 +144,28 @@ void timeLambda(benchmark::State& state, const MixtureSolver& s, const Transport
 template <bool Keep>
 void BM_TransportLambda(benchmark::State& state) {
   MixtureSolver& s = block(Index(state.range(0)));
-  timeLambda(state, s, transportInputs(s), Keep);
+  timeLambda(state, s, s.transportInputs(), Keep);
+}
+
+// The one-pass outflow limiter on `in`.
+void timeLimiter(benchmark::State& state, const MixtureSolver& s, const TransportInputs& in) {
+  std::vector<Real> next(in.alpha.size());
+  OutflowLimiter limiter;
+  TransportReport r;
+  for (auto _ : state) limiter.predict(s.policy(), in, next, r);
+  report(state, s.particleCount());
+  state.counters["corrected"] = r.correctedParticles;
+}
+
+void BM_TransportLimiter(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  timeLimiter(state, s, s.transportInputs());
 }
 
 // The correction where a quarter of the particles would go negative (as in a splash: at 0.5 s
 // transport.json has a third): the block's drift replaced by one of random direction at
 // 60 m/s times alpha_0, which pushes the phases out of the particles they are scarce in.
-template <bool Keep>
-void BM_TransportLambdaSplash(benchmark::State& state) {
-  MixtureSolver& s = block(Index(state.range(0)));
-  TransportInputs in = transportInputs(s);
+std::vector<Vec3> splashDrift(const TransportInputs& in) {
   std::mt19937 rng(3);
   std::normal_distribution<float> g;
   std::vector<Vec3> drift(in.drift.size());
@@ -176,8 +173,25 @@ void BM_TransportLambdaSplash(benchmark::State& state) {
     const Vec3 d(g(rng), g(rng), g(rng));
     drift[i] = d * (Real(60) * in.alpha[2 * i] / norm(d));
   }
+  return drift;
+}
+
+template <bool Keep>
+void BM_TransportLambdaSplash(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  TransportInputs in = s.transportInputs();
+  const std::vector<Vec3> drift = splashDrift(in);
   in.drift = drift;
   timeLambda(state, s, in, Keep);
+}
+
+// The limiter on the same splash (its "corrected" counter: the particles it limits).
+void BM_TransportLimiterSplash(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  TransportInputs in = s.transportInputs();
+  const std::vector<Vec3> drift = splashDrift(in);
+  in.drift = drift;
+  timeLimiter(state, s, in);
 }
 
 constexpr int64_t k65K = 65600, k1M = 1000000;
@@ -194,5 +208,7 @@ BENCHMARK(BM_TransportLambda<true>)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMilli
 BENCHMARK(BM_TransportLambda<false>)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TransportLambdaSplash<true>)->Arg(k65K)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TransportLambdaSplash<false>)->Arg(k65K)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TransportLimiter)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TransportLimiterSplash)->Arg(k65K)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

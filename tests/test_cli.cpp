@@ -53,9 +53,9 @@ TEST(Cli, RunWritesStatisticsFramesAndSummary) {
   std::string header, row;
   std::getline(stats, header);
   EXPECT_EQ(header,
-            "frame,step,time,n_fluid,dt,max_speed,mean_density_error,max_density_error,volume_0,volume_rel_error_0,"
-            "min_alpha_0,volume_1,volume_rel_error_1,min_alpha_1,ms_neighbors,ms_density,ms_momentum,ms_transport,"
-            "ms_step,corrected_particles,clamped_particles");
+            "frame,step,time,n_fluid,dt,max_speed,mean_density_error,max_density_error,kinetic_energy,"
+            "potential_energy,volume_0,volume_rel_error_0,min_alpha_0,volume_1,volume_rel_error_1,min_alpha_1,"
+            "ms_neighbors,ms_density,ms_momentum,ms_transport,ms_step,corrected_particles,clamped_particles");
   int rows = 0;
   while (std::getline(stats, row)) ++rows;
   // 100 steps of 0.1 ms at 400 frames/s: frame 0 and four more.
@@ -72,6 +72,10 @@ TEST(Cli, RunWritesStatisticsFramesAndSummary) {
   EXPECT_LT(summary["max_volume_rel_error"]["light"].get<double>(), 1e-4);
   EXPECT_EQ(summary["parameters"]["model"]["drag"]["integration"], "explicit");
   EXPECT_TRUE(summary["mixsph"].contains("commit"));
+  // A block settling in a closed tank loses energy: nothing to warn about.
+  EXPECT_EQ(summary["warnings"], Json::array());
+  EXPECT_GT(summary["energy"]["initial_J"].get<double>(), 0);
+  EXPECT_TRUE(summary["energy"]["growth_checked"].get<bool>());
   EXPECT_TRUE(fs::exists(out + "/scene.json"));
   // No temporary files are left behind.
   for (const auto& e : fs::recursive_directory_iterator(out)) EXPECT_NE(e.path().extension(), ".part");

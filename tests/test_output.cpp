@@ -3,9 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstring>
-#include <sstream>
-
 #include "io/ply_writer.hpp"
 #include "io/simulation.hpp"
 #include "test_support.hpp"
@@ -27,55 +24,13 @@ const char* kScene = R"({
   "walls": [ {"type": "tank", "min": [0, 0, 0], "max": [0.1, 0.15, 0.1], "open": []} ]
 })";
 
-struct Ply {
-  std::vector<std::string> properties;
-  std::size_t count = 0;
-  std::vector<std::vector<double>> rows;
-};
-
-Ply decode(const std::string& bytes) {
-  Ply ply;
-  std::istringstream in(bytes);
-  std::string line;
-  std::vector<std::string> types;
-  while (std::getline(in, line) && line != "end_header") {
-    std::istringstream words(line);
-    std::string first, a, b;
-    words >> first >> a >> b;
-    if (first == "element") ply.count = std::stoul(b);
-    if (first == "property") {
-      types.push_back(a);
-      ply.properties.push_back(b);
-    }
-  }
-  std::size_t offset = std::size_t(in.tellg());
-  for (std::size_t v = 0; v < ply.count; ++v) {
-    std::vector<double> row;
-    for (const std::string& t : types) {
-      if (t == "float") {
-        float f;
-        std::memcpy(&f, bytes.data() + offset, 4);
-        row.push_back(f);
-      } else {
-        std::uint32_t u;
-        std::memcpy(&u, bytes.data() + offset, 4);
-        row.push_back(u);
-      }
-      offset += 4;
-    }
-    ply.rows.push_back(row);
-  }
-  EXPECT_EQ(offset, bytes.size());
-  return ply;
-}
-
 }  // namespace
 
 TEST(Ply, HasTheDocumentedPropertiesAndTheSolverValuesInIdOrder) {
   Simulation sim(test::sceneFromJson(kScene), "frames");
   for (int n = 0; n < 20; ++n) sim.solver().step();
   const MixtureSolver& s = sim.solver();
-  const Ply ply = decode(encodePly(s));
+  const test::Ply ply = test::decodePly(encodePly(s));
   const std::vector<std::string> expected{"x",        "y",       "z",       "vx",    "vy",    "vz",      "density",
                                           "pressure", "alpha_0", "u_0_x",   "u_0_y", "u_0_z", "alpha_1", "u_1_x",
                                           "u_1_y",    "u_1_z",   "alpha_2", "u_2_x", "u_2_y", "u_2_z",   "id"};

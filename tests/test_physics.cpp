@@ -30,7 +30,8 @@ Scene tank(const std::vector<std::string>& overrides) {
 }
 
 struct Extremes {
-  double maxSpeedLateHalf = 0, maxSpeedEnd = 0, maxDensityError = 0, maxAbsMeanDensityError = 0;
+  double maxSpeedLateHalf = 0, maxPressureLateHalf = 0, maxSpeedEnd = 0, maxDensityError = 0,
+         maxAbsMeanDensityError = 0;
   std::vector<double> maxVolumeError;
 };
 
@@ -38,7 +39,11 @@ Extremes runAndWatch(Simulation& sim, RunLimits limits = {}) {
   Extremes e;
   const double end = double(sim.totalSteps(limits)) * sim.solver().params().timeStep;
   const RunResult r = sim.run(limits, nullptr, nullptr, [&](const FrameRecord& f) {
-    if (f.time > 0.5 * end) e.maxSpeedLateHalf = std::max(e.maxSpeedLateHalf, f.maxSpeed);
+    if (f.time > 0.5 * end) {
+      e.maxSpeedLateHalf = std::max(e.maxSpeedLateHalf, f.maxSpeed);
+      const auto p = sim.solver().store().get(sim.solver().fields().p);
+      e.maxPressureLateHalf = std::max(e.maxPressureLateHalf, double(*std::max_element(p.begin(), p.end())));
+    }
     e.maxSpeedEnd = f.maxSpeed;
     e.maxDensityError = std::max(e.maxDensityError, f.maxDensityError);
     e.maxAbsMeanDensityError = std::max(e.maxAbsMeanDensityError, std::abs(f.meanDensityError));
@@ -83,14 +88,15 @@ TEST_P(TankAtRest, StaysAtRest) {
   Simulation sim(tank(GetParam()), "tank");
   const Vec3d c0 = diagnose(sim.solver()).centroid[0];
   const Extremes e = runAndWatch(sim);
-  // WCSPH settles from the lattice start (the lattice rearranges, a few particles rattle in
-  // the corners): speeds decay, densities stay within 0.5%.
-  // The fluid as a whole is still: root-mean-square speed 0.010-0.014 m/s at the end in the
-  // native and the portable builds. The fastest single particle is the noisiest measure
-  // (0.04-0.11 m/s across builds); it must only not have been flung out.
-  EXPECT_LT(e.maxSpeedLateHalf, 0.35);
-  EXPECT_LT(rmsSpeed(sim.solver()), 0.03);
-  EXPECT_LT(e.maxSpeedEnd, 0.2);
+  // Filled from wall to wall and started at its hydrostatic density, the fluid stays at rest,
+  // edges and corners included: every particle slower than 0.05 m/s over [0.5, 1] s (measured
+  // up to 0.036: the lattice's top layer settles into the one below), no pressure above
+  // 2 rho g H (measured 0.57 of it). The first walls (pressure mirrored from each particle)
+  // drove 0.135 m/s and 3.5 times this pressure at the edges of the floor (docs/validation.md).
+  const double H = 0.08, rhoGH = 1000 * 9.81 * H;
+  EXPECT_LT(e.maxSpeedLateHalf, 0.05);
+  EXPECT_LT(e.maxPressureLateHalf, 2 * rhoGH);
+  EXPECT_LT(rmsSpeed(sim.solver()), 0.01);
   EXPECT_LT(e.maxDensityError, 0.005);
   EXPECT_LT(e.maxAbsMeanDensityError, 0.03);
   const MixtureDiagnostics d = diagnose(sim.solver());
@@ -136,6 +142,17 @@ TEST(Unmixing, TheSmallSceneSeparatesLightAboveHeavy) {
   EXPECT_GT(d.lightAboveHeavy, 0.95);
   EXPECT_GT(volumeAbove(sim.solver(), 0, medianHeight(sim.solver())), 0.9);
   for (double err : e.maxVolumeError) EXPECT_LT(err, 1e-4);
+}
+
+TEST(Unmixing, TheSmallSceneThrowsNoSprayAndSeparatesAsTheFirstWallsDid) {
+  // The first round's walls threw 105 g of fluid above 0.35 m by 0.4 s, from jets at the
+  // tank's edges, and separated at 0.218 s (docs/validation.md, walls).
+  Simulation sim(test::sceneFile("scenes/unmixing_small.json", {}), "unmixing_small");
+  const UnmixingStart u = measureUnmixingStart(sim.solver(), 0.35);
+  RecordProperty("spray_g", std::to_string(1000 * u.sprayMass));
+  RecordProperty("separation_s", std::to_string(u.separationTime));
+  EXPECT_LT(u.sprayMass, 0.005);
+  EXPECT_NEAR(u.separationTime, 0.218, 0.1 * 0.218);
 }
 
 TEST(Unmixing, TheDynamicModelSeparatesSoonerThanTheEquilibriumModel) {

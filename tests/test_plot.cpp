@@ -34,7 +34,7 @@ const char* kTiny = R"({
   "walls": [ {"type": "tank", "min": [0, 0, 0], "max": [0.06, 0.1, 0.06], "open": []} ]
 })";
 
-const char* kPlots[] = {"volume_error.png", "density_error.png", "step_time.png"};
+const char* kPlots[] = {"volume_error.png", "density_error.png", "step_time.png", "energy.png"};
 
 using mixsph::test::Outcome;
 using mixsph::test::runProgram;
@@ -97,6 +97,7 @@ TEST(Plot, OneRunGivesPngsOfTheRequestedSizeInItsPlotsFolder) {
   // One run: its phases are the series, by their names in scene.json.
   EXPECT_NE(r.output.find("volume_error.png (light_phase, heavy)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("density_error.png (max, mean)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("energy.png (kinetic, potential, total)"), std::string::npos) << r.output;
 }
 
 TEST(Plot, SeveralRunsAreDrawnTogetherEachNamedByItsFolder) {
@@ -111,6 +112,9 @@ TEST(Plot, SeveralRunsAreDrawnTogetherEachNamedByItsFolder) {
       << r.output;
   EXPECT_NE(r.output.find("step_time.png (lambda: step"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("none: transport)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("energy.png (lambda: kinetic, lambda: potential, lambda: total, none: kinetic"),
+            std::string::npos)
+      << r.output;
   for (const char* name : kPlots) {
     EXPECT_EQ(pngSize(both + "/" + name), std::make_pair(960u, 600u)) << name;  // the default size
     // The second run's lines (and legend entries) change the picture.
@@ -127,6 +131,35 @@ TEST(Plot, RunsInSameNamedFoldersAreNamedByTheirScenes) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("(plot_tiny: max, plot_tiny: mean, other_scene: max, other_scene: mean)"), std::string::npos)
       << r.output;
+}
+
+// A run recorded before stats.csv had the energy columns: its other plots are drawn, the energy
+// plot only with the runs that have them.
+TEST(Plot, RunsWithoutEnergyColumnsAreLeftOutOfTheEnergyPlot) {
+  const std::string run = tinyRun("lambda"), old = freshDir("old");
+  fs::create_directories(old);
+  std::istringstream in(fileBytes(run + "/stats.csv"));
+  std::ofstream stats(old + "/stats.csv");
+  for (std::string line; std::getline(in, line);) {  // columns 9 and 10 are kinetic_energy, potential_energy
+    std::size_t at = 0;
+    for (int c = 0; c < 8; ++c) at = line.find(',', at) + 1;
+    line.erase(at, line.find(',', line.find(',', at) + 1) + 1 - at);
+    stats << line << "\n";
+  }
+  stats.close();
+  ASSERT_FALSE(mixsph::StatsTable::read(old + "/stats.csv").has("kinetic_energy"));
+  const std::string alone = freshDir("alone"), both = freshDir("both");
+  const Outcome r = runProgram("plot '" + old + "' --out '" + alone + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("energy.png not drawn: no run has the kinetic_energy and potential_energy columns"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(alone + "/energy.png"));
+  EXPECT_TRUE(fs::exists(alone + "/volume_error.png"));
+  const Outcome r2 = runProgram("plot '" + old + "' '" + run + "' --out '" + both + "'");
+  ASSERT_EQ(r2.status, 0) << r2.output;
+  EXPECT_NE(r2.output.find("energy.png (lambda: kinetic, lambda: potential, lambda: total)"), std::string::npos)
+      << r2.output;
 }
 
 TEST(Plot, BadInputIsExitTwoAndDrawsNothing) {

@@ -55,11 +55,17 @@ TEST(Scene, MinimalSceneLoadsWithDefaults) {
   const Scene s = readScene(Json::parse(kMinimal), "s.json");
   EXPECT_EQ(s.phases.size(), 2u);
   EXPECT_EQ(s.solver.model, MixtureModel::Dynamic);
-  EXPECT_EQ(s.solver.transport.correction, TransportCorrection::Lambda);
+  EXPECT_EQ(s.solver.transport.correction, TransportCorrection::Limiter);
+  EXPECT_FALSE(s.solver.transport.carryMomentum);
   EXPECT_EQ(s.solver.transport.maxIterations, 2);
+  EXPECT_EQ(s.solver.boundary, BoundaryMethod::Extrapolated);
+  EXPECT_DOUBLE_EQ(s.solver.viscosity, 0.05);
+  EXPECT_DOUBLE_EQ(s.solver.wallViscosity, 0.0);  // frictionless walls
+  EXPECT_TRUE(s.initial.fitToWalls);
+  EXPECT_TRUE(s.initial.hydrostatic);
   EXPECT_DOUBLE_EQ(s.solver.speedOfSound, 88.5);
-  // dt = c_CFL h / c_s with the default c_CFL = 1.
-  EXPECT_DOUBLE_EQ(s.solver.timeStep, 0.02 / 88.5);
+  // dt = c_CFL h / c_s with the default c_CFL = 0.9.
+  EXPECT_DOUBLE_EQ(s.solver.timeStep, 0.9 * 0.02 / 88.5);
 }
 
 TEST(Scene, ErrorsNameTheJsonPath) {

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -13,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "boundaries/akinci_boundary.hpp"
+#include "boundaries/particle_walls.hpp"
 #include "mixture/diagnostics.hpp"
 #include "mixture/mixture_solver.hpp"
 #include "scene/scene_builder.hpp"
@@ -46,12 +47,62 @@ inline std::unique_ptr<MixtureSolver> freeParticles(SolverParams p, const std::v
   }
   p.domain = Box{lo - Vec3d(0.5, 0.5, 0.5), hi + Vec3d(0.5, 0.5, 0.5)};
   return std::make_unique<MixtureSolver>(p, PhaseTable(phases), fluid,
-                                         std::make_unique<AkinciBoundary>(BoundaryParticles()), policy);
+                                         std::make_unique<ParticleWalls>(BoundaryParticles()), policy);
 }
 
 // sum_k alpha_k rho_k u_k over all particles, per unit rest volume.
 inline Vec3d phaseMomentum(const MixtureSolver& s) {
   return diagnose(s).momentum;
+}
+
+// A binary PLY frame (io/ply_writer.hpp) decoded: its property names and, per vertex, their
+// values as double (float and uint properties, 4 bytes each).
+struct Ply {
+  std::vector<std::string> properties;
+  std::size_t count = 0;
+  std::vector<std::vector<double>> rows;
+  std::size_t column(const std::string& name) const {
+    for (std::size_t c = 0; c < properties.size(); ++c)
+      if (properties[c] == name) return c;
+    ADD_FAILURE() << "no property " << name;
+    return 0;
+  }
+};
+
+inline Ply decodePly(const std::string& bytes) {
+  Ply ply;
+  std::istringstream in(bytes);
+  std::string line;
+  std::vector<std::string> types;
+  while (std::getline(in, line) && line != "end_header") {
+    std::istringstream words(line);
+    std::string first, a, b;
+    words >> first >> a >> b;
+    if (first == "element") ply.count = std::stoul(b);
+    if (first == "property") {
+      types.push_back(a);
+      ply.properties.push_back(b);
+    }
+  }
+  std::size_t offset = std::size_t(in.tellg());
+  for (std::size_t v = 0; v < ply.count; ++v) {
+    std::vector<double> row;
+    for (const std::string& t : types) {
+      if (t == "float") {
+        float f;
+        std::memcpy(&f, bytes.data() + offset, 4);
+        row.push_back(f);
+      } else {
+        std::uint32_t u;
+        std::memcpy(&u, bytes.data() + offset, 4);
+        row.push_back(u);
+      }
+      offset += 4;
+    }
+    ply.rows.push_back(row);
+  }
+  EXPECT_EQ(offset, bytes.size());
+  return ply;
 }
 
 // A path `name` in the running test's own temporary folder (made if missing): ctest runs the

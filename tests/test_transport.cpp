@@ -1,5 +1,5 @@
 // Phase transport (SPEC section 3): antisymmetric fluxes, the sign of drift and diffusion,
-// and the three ways of handling fractions that would go negative.
+// and the four ways of handling fractions that would go negative.
 
 #include <gtest/gtest.h>
 
@@ -9,6 +9,7 @@
 #include "test_support.hpp"
 #include "transport/lambda_correction.hpp"
 #include "transport/old_fix.hpp"
+#include "transport/outflow_limiter.hpp"
 #include "transport/phase_transport.hpp"
 
 using namespace mixsph;
@@ -301,4 +302,253 @@ TEST(BFloat16, RoundsSymmetricallyToThreeDigits) {
     EXPECT_LE(std::abs(r - v), std::abs(v) * (1.0f / 256));
   }
   EXPECT_EQ(float(BFloat16(0.0f)), 0.0f);
+}
+
+// ---- The outflow limiter (model.transport.correction = "limiter").
+
+namespace {
+
+// A block whose fractions and drifts drive predictions far below zero: random fractions with
+// pure regions (phase k absent where x < (k + 1) s, for the first phases), drifts of random
+// direction at dt |u| / s ~ `courant` (at dt = 1e-2), and optional diffusion on top.
+Block violentBlock(Index K, std::uint32_t seed, double courant) {
+  Block b(8, K, seed);
+  std::mt19937 rng(seed + 100);
+  std::uniform_real_distribution<double> a(0.0, 1.0), v(-1.0, 1.0);
+  const double speed = courant * b.s / 1e-2;
+  for (Index i = 0; i < b.size(); ++i) {
+    std::vector<double> f(K);
+    double sum = 0;
+    for (Index k = 0; k < K; ++k) {
+      f[k] = b.x[i].x < Real((k + 1) * b.s) && k + 1 < K ? 0.0 : a(rng);
+      sum += f[k];
+    }
+    for (Index k = 0; k < K; ++k) {
+      b.alpha[std::size_t(i) * K + k] = Real(f[k] / sum);
+      if (k + 1 < K) {
+        const Vec3 u(Real(speed * v(rng)), Real(speed * v(rng)), Real(speed * v(rng)));
+        b.drift[std::size_t(i) * (K - 1) + k] = u * b.alpha[std::size_t(i) * K + k];
+      }
+    }
+  }
+  return b;
+}
+
+// The cases the limiter is held to: K = 2, 3, 4 with drift, with and without diffusion, and
+// diffusion alone strong enough to overshoot.
+struct LimiterCase {
+  Index K;
+  double courant, diffusion;
+};
+const LimiterCase kLimiterCases[] = {{2, 1.0, 0},    {3, 1.0, 0},    {4, 1.0, 0},     {2, 1.0, 1e-3},
+                                     {3, 1.0, 1e-3}, {4, 1.0, 1e-3}, {3, 0.0, 1.2e-2}};
+std::string describe(const LimiterCase& c) {
+  return "K = " + std::to_string(c.K) + ", dt |u| / s = " + std::to_string(c.courant) +
+         ", C_d = " + std::to_string(c.diffusion);
+}
+
+// The limiter written out plainly: every pair's fluxes from pairFlux (the last phase's minus
+// the others'), sums in double, O_k,i = sum_j max(0, -T_k,ij), lambda_i from its definition and
+// every prediction made from scratch with lambda_ij = min(lambda_i, lambda_j).
+struct LimiterReference {
+  std::vector<double> alpha, lambda;
+};
+LimiterReference referenceLimiter(const TransportInputs& in) {
+  const Index n = in.x.size(), K = in.phases, D = K - 1;
+  const FluxTerms terms{K, D, in.V0, in.alpha.data(), in.drift.data()};
+  auto fluxes = [&](Index i, Index j) {
+    const FluxGeometry geo = fluxGeometry(*in.kernel, Real(2) * in.diffusion * in.V0, in.epsH2, in.x[i] - in.x[j]);
+    std::vector<double> T(K);
+    double rest = 0;
+    for (Index k = 0; k < D; ++k) {
+      T[k] = pairFlux(terms, geo, i, j, k);
+      rest -= T[k];
+    }
+    T[D] = rest;
+    return T;
+  };
+  LimiterReference r{std::vector<double>(std::size_t(n) * K), std::vector<double>(n, 1.0)};
+  for (Index i = 0; i < n; ++i) {
+    std::vector<double> O(K, 0.0);
+    for (Index j : (*in.neighbors)[i]) {
+      const std::vector<double> T = fluxes(i, j);
+      for (Index k = 0; k < K; ++k) O[k] += std::max(0.0, -T[k]);
+    }
+    for (Index k = 0; k < K; ++k)
+      if (O[k] > 0)
+        r.lambda[i] = std::min(r.lambda[i], std::min(1.0, in.alpha[std::size_t(i) * K + k] / (in.dt * O[k])));
+  }
+  for (Index i = 0; i < n; ++i) {
+    std::vector<double> sum(K, 0.0);
+    for (Index j : (*in.neighbors)[i]) {
+      const std::vector<double> T = fluxes(i, j);
+      for (Index k = 0; k < K; ++k) sum[k] += std::min(r.lambda[i], r.lambda[j]) * T[k];
+    }
+    for (Index k = 0; k < K; ++k) r.alpha[std::size_t(i) * K + k] = in.alpha[std::size_t(i) * K + k] + in.dt * sum[k];
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST(OutflowLimiter, MatchesTheFormulaWrittenOutPlainly) {
+  for (const LimiterCase& c : kLimiterCases) {
+    const Block b = violentBlock(c.K, 11 + c.K, c.courant);
+    const TransportInputs in = b.inputs(Real(1e-2), Real(c.diffusion));
+    const LimiterReference reference = referenceLimiter(in);
+    OutflowLimiter limiter;
+    std::vector<Real> pred(b.alpha.size());
+    TransportReport report;
+    limiter.predict({}, in, pred, report);
+    // The case is a real one: the unscaled prediction goes well below zero, and a good share
+    // of the particles is limited, some to nothing.
+    std::vector<Real> raw(b.alpha.size());
+    predictUnscaled({}, in, raw);
+    EXPECT_LT(*std::min_element(raw.begin(), raw.end()), Real(-0.05)) << describe(c);
+    EXPECT_GT(report.correctedParticles, b.size() / 10) << describe(c);
+    EXPECT_EQ(report.correctedParticles,
+              Index(std::count_if(reference.lambda.begin(), reference.lambda.end(), [](double l) { return l < 1; })))
+        << describe(c);
+    double worstAlpha = 0, worstLambda = 0;
+    for (std::size_t q = 0; q < pred.size(); ++q)
+      worstAlpha = std::max(worstAlpha, std::abs(pred[q] - reference.alpha[q]));
+    for (Index i = 0; i < b.size(); ++i)
+      worstLambda = std::max(worstLambda, std::abs(limiter.lambda()[i] - reference.lambda[i]));
+    // Single-precision sums in another order: round-off only.
+    EXPECT_LT(worstAlpha, 2e-6) << describe(c);
+    EXPECT_LT(worstLambda, 2e-6) << describe(c);
+  }
+}
+
+TEST(OutflowLimiter, KeepsFractionsNonNegativeAndEveryPhaseAndTheirSumExact) {
+  for (const LimiterCase& c : kLimiterCases) {
+    const Block b = violentBlock(c.K, 21 + c.K, c.courant);
+    const TransportInputs in = b.inputs(Real(1e-2), Real(c.diffusion));
+    const auto v0 = b.volumes(b.alpha);
+    const double total = double(b.size());
+    OutflowLimiter limiter;
+    std::vector<Real> pred(b.alpha.size());
+    TransportReport report;
+    limiter.predict({}, in, pred, report);
+    EXPECT_GE(*std::min_element(pred.begin(), pred.end()), Real(-1e-6)) << describe(c);
+    const auto v1 = b.volumes(pred);
+    for (Index k = 0; k < c.K; ++k) EXPECT_NEAR(v1[k], v0[k], 1e-6 * total) << describe(c) << ", phase " << k;
+    double worstSum = 0;
+    for (Index i = 0; i < b.size(); ++i) {
+      double sum = 0;
+      for (Index k = 0; k < c.K; ++k) sum += pred[std::size_t(i) * c.K + k];
+      worstSum = std::max(worstSum, std::abs(sum - 1));
+    }
+    EXPECT_LT(worstSum, 1e-6) << describe(c);
+    for (Real l : limiter.lambda()) {
+      EXPECT_GE(l, Real(0));
+      EXPECT_LE(l, Real(1));
+    }
+
+    // After the clamp and normalisation the volumes are still exact, where two rounds of the
+    // lambda correction leave negatives for the clamp.
+    PhaseTransport limited(TransportParams{TransportCorrection::Limiter});
+    std::vector<Real> next(b.alpha.size());
+    limited.transport({}, in, next);
+    const auto v2 = b.volumes(next);
+    for (Index k = 0; k < c.K; ++k) EXPECT_NEAR(v2[k], v0[k], 1e-6 * total) << describe(c) << ", phase " << k;
+    LambdaCorrection lambda(2);
+    lambda.predict({}, in, pred, report);
+    // (With two phases the first round's factors nearly suffice; with more, the phases' factors
+    // interfere.)
+    if (c.K > 2) {
+      EXPECT_LT(*std::min_element(pred.begin(), pred.end()), Real(-1e-3)) << describe(c);
+    }
+  }
+}
+
+TEST(OutflowLimiter, EmptiesAParticleWhoseDriftWouldTakeMoreThanItHolds) {
+  for (Index K : {2u, 3u}) {
+    // Eight particles on a cube's corners, all neighbours; only particle 0 (the -x, -y, -z
+    // corner) drifts, towards +x: it sends phase 0 to the four particles at +x, at ten times
+    // the rate its fraction allows.
+    Block b(2, K, 1, 0.0);
+    for (Index i = 0; i < b.size(); ++i)
+      for (Index k = 0; k < K; ++k) b.alpha[std::size_t(i) * K + k] = Real(1.0 / K);
+    Index corner = 0;
+    for (Index i = 1; i < b.size(); ++i)
+      if (b.x[i].x + b.x[i].y + b.x[i].z < b.x[corner].x + b.x[corner].y + b.x[corner].z) corner = i;
+    b.alpha[std::size_t(corner) * K] = Real(0.1);
+    b.alpha[std::size_t(corner) * K + 1] = Real(1 - 0.1 - (K - 2) / double(K));
+    const Real dt = Real(1e-2);
+    TransportInputs in = b.inputs(dt, 0);
+    // The drift that makes its outflow dt O = 1, ten times its alpha = 0.1: the outflow at
+    // alpha u = (1, 0, 0), scaled.
+    std::vector<Vec3> probe(b.drift.size());
+    probe[std::size_t(corner) * (K - 1)] = Vec3(1, 0, 0);
+    const FluxTerms probeTerms{K, K - 1, in.V0, in.alpha.data(), probe.data()};
+    double perSpeed = 0;
+    for (Index j : b.neighbors[corner]) {
+      const FluxGeometry geo = fluxGeometry(b.kernel, 0, in.epsH2, b.x[corner] - b.x[j]);
+      perSpeed += std::max(Real(0), -pairFlux(probeTerms, geo, corner, j, 0));
+    }
+    const Real speed = Real(1.0 / (double(dt) * perSpeed));
+    b.drift[std::size_t(corner) * (K - 1)] = Vec3(speed, 0, 0);
+    in = b.inputs(dt, 0);
+    const auto v0 = b.volumes(b.alpha);
+
+    OutflowLimiter limiter;
+    std::vector<Real> pred(b.alpha.size());
+    TransportReport report;
+    limiter.predict({}, in, pred, report);
+    EXPECT_NEAR(limiter.lambda()[corner], 0.1, 1e-6) << "K = " << K;
+    EXPECT_NEAR(pred[std::size_t(corner) * K], 0.0, 1e-7) << "K = " << K;
+    EXPECT_GE(pred[std::size_t(corner) * K], Real(-1e-7)) << "K = " << K;
+    // What left arrived at the four particles at +x, each its flux's share of the 0.1; no one
+    // else changed.
+    Index receivers = 0;
+    for (Index i = 0; i < b.size(); ++i) {
+      if (i == corner) continue;
+      const Real gain = pred[std::size_t(i) * K] - b.alpha[std::size_t(i) * K];
+      if (b.x[i].x > b.x[corner].x + Real(0.5 * b.s)) {
+        ++receivers;
+        const FluxGeometry geo = fluxGeometry(b.kernel, 0, in.epsH2, b.x[corner] - b.x[i]);
+        const double share = -pairFlux(probeTerms, geo, corner, i, 0) / perSpeed;
+        EXPECT_GT(share, 0.01);
+        EXPECT_NEAR(gain, 0.1 * share, 1e-6) << "K = " << K;
+      } else {
+        EXPECT_EQ(gain, Real(0)) << "K = " << K;
+      }
+    }
+    EXPECT_EQ(receivers, 4u);
+    const auto v1 = b.volumes(pred);
+    for (Index k = 0; k < K; ++k) EXPECT_NEAR(v1[k], v0[k], 1e-6);
+  }
+}
+
+TEST(OutflowLimiter, GivesTheSameBitsOnOneAndTwoThreadsWithManyOrFewLimited) {
+  // Many particles limited (every particle visited again) and few (only the listed ones).
+  Block few(10, 3, 31);
+  randomState(few, 32, 0.3, 1.0, 0.02);
+  few.alpha[3 * 500] = Real(1e-4);
+  few.alpha[3 * 500 + 1] = 1 - few.alpha[3 * 500] - few.alpha[3 * 500 + 2];
+  few.drift[2 * 500] = Vec3(Real(0.05), 0, 0);
+  const Block many = violentBlock(3, 33, 1.0);
+  for (const Block* b : {static_cast<const Block*>(&few), &many}) {
+    const TransportInputs in = b->inputs(Real(1e-2), Real(1e-3));
+    std::vector<Real> pred[2];
+    Index limited = 0;
+    for (int t = 0; t < 2; ++t) {
+      OutflowLimiter limiter;
+      TransportReport report;
+      pred[t].resize(b->alpha.size());
+      limiter.predict(ExecutionPolicy{t + 1}, in, pred[t], report);
+      limited = report.correctedParticles;
+    }
+    EXPECT_GT(limited, 0u);
+    // And the listed particles (the limited and their neighbours) are all that changed.
+    const LimiterReference reference = referenceLimiter(in);
+    double worst = 0;
+    for (std::size_t q = 0; q < pred[0].size(); ++q) worst = std::max(worst, std::abs(pred[0][q] - reference.alpha[q]));
+    EXPECT_LT(worst, 2e-6);
+    if (b == &few) {
+      EXPECT_LT(std::size_t(limited) * 64, std::size_t(b->size()));
+    }
+    EXPECT_TRUE(pred[0] == pred[1]) << limited << " limited";
+  }
 }

@@ -11,6 +11,7 @@
 #include "core/parallel.hpp"
 #include "core/vec3_array.hpp"
 #include "kernels/cubic_spline.hpp"
+#include "neighbors/neighbor_list.hpp"
 #include "neighbors/uniform_grid.hpp"
 
 namespace mixsph {
@@ -29,12 +30,15 @@ class BoundaryModel {
   // Adds the walls' share of rho_i / rho_m,i.
   virtual void addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, ConstVec3ArrayView x,
                           std::span<Real> ratio) const = 0;
-  // Adds the walls' pressure (and friction) force per unit volume of the fluid particle.
+  // Adds the walls' pressure and viscous force per unit volume of the fluid particle.
   struct ForceInputs {
     ConstVec3ArrayView x;
     std::span<const Vec3> u;
     std::span<const Real> rho, p, rhoM;
-    Real wallViscosity = 0, epsH2 = 0;
+    const NeighborList* fluidNeighbors = nullptr;  // the fluid's own lists (for pressure extrapolation)
+    Real viscosity = 0;     // eta of Eq. 14, applied at walls to the normal relative velocity (free slip)
+    Real wallFriction = 0;  // eta_w on the whole relative velocity (no slip); 0: frictionless walls
+    Real epsH2 = 0;
     Vec3 gravity{};
   };
   virtual void addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,

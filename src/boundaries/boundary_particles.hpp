@@ -26,14 +26,17 @@
 
 namespace mixsph {
 
-// Samples of walls: positions and, for lattice samplings, their volumes (kAkinciVolume
-// where the volume is to be computed from the sampling density).
+// Samples of walls: positions, unit normals pointing from the wall into the fluid (the
+// free-slip condition keeps only the normal part of the relative velocity) and, for lattice
+// samplings, their volumes (kAkinciVolume where the volume is to be computed from the
+// sampling density).
 struct WallSamples {
   static constexpr Real kAkinciVolume = Real(-1);
-  std::vector<Vec3> x;
+  std::vector<Vec3> x, normal;
   std::vector<Real> volume;
   void append(const WallSamples& o) {
     x.insert(x.end(), o.x.begin(), o.x.end());
+    normal.insert(normal.end(), o.normal.begin(), o.normal.end());
     volume.insert(volume.end(), o.volume.begin(), o.volume.end());
   }
 };
@@ -41,13 +44,15 @@ struct WallSamples {
 class BoundaryParticles {
  public:
   BoundaryParticles() = default;
-  explicit BoundaryParticles(WallSamples samples) : x_(samples.x), volume_(std::move(samples.volume)) {}
+  explicit BoundaryParticles(WallSamples samples)
+      : x_(samples.x), normal_(samples.normal), volume_(std::move(samples.volume)) {}
 
   Index size() const { return x_.size(); }
   ConstVec3ArrayView positions() const { return x_.view(); }
   // Velocities of moving walls; empty while all walls stand still (then nothing is stored).
   std::span<const Vec3> velocities() const { return v_; }
   std::span<const Real> volumes() const { return volume_; }
+  ConstVec3ArrayView normals() const { return normal_.view(); }
   std::span<const Index> cellStart() const { return cellStart_; }
   // Per grid cell, whether a wall particle is in reach (targetsNearCells).
   std::span<const std::uint8_t> cellsNearWalls() const { return near_; }
@@ -60,7 +65,7 @@ class BoundaryParticles {
   static Real flatWallGamma(const CubicSplineKernel& kernel, Real spacing);
 
  private:
-  Vec3Columns x_;
+  Vec3Columns x_, normal_;  // columns: the force loop reads them lane by lane
   std::vector<Vec3> v_;
   std::vector<Real> volume_;
   std::vector<Index> cellStart_;

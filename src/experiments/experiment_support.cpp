@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "experiments/experiment.hpp"
 #include "io/atomic_file.hpp"
 #include "scene/scene_loader.hpp"
 
@@ -39,6 +40,34 @@ std::string formatNumber(double v, int digits) {
   std::ostringstream s;
   s << std::setprecision(digits) << v;
   return s.str();
+}
+
+std::string path(const ExperimentOptions& o, const std::string& file) {
+  return (std::filesystem::path(o.out) / file).string();
+}
+
+void say(const ExperimentOptions& o, const std::string& text) {
+  if (o.verbose) std::fprintf(stderr, "mixsph experiment: %s\n", text.c_str());
+}
+
+// Markdown: a table from a header and rows of cells.
+std::string markdownTable(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
+  std::ostringstream md;
+  auto line = [&](const std::vector<std::string>& cells) {
+    md << "|";
+    for (const auto& c : cells) md << " " << c << " |";
+    md << "\n";
+  };
+  line(header);
+  md << "|";
+  for (std::size_t c = 0; c < header.size(); ++c) md << "---|";
+  md << "\n";
+  for (const auto& r : rows) line(r);
+  return md.str();
+}
+
+std::string plotLink(bool drawn, const std::string& png, const std::string& caption) {
+  return drawn ? "![" + caption + "](" + png + ")\n\n" : "(" + png + " not drawn: gnuplot missing)\n\n";
 }
 
 }  // namespace mixsph

@@ -41,4 +41,18 @@ void writeText(const std::string& path, const std::string& text);
 
 std::string formatNumber(double v, int digits = 4);
 
+struct ExperimentOptions;
+
+// A file of the experiment's output folder.
+std::string path(const ExperimentOptions& o, const std::string& file);
+
+// A progress line on stderr (unless o.verbose is false).
+void say(const ExperimentOptions& o, const std::string& text);
+
+// Markdown: a table from a header and rows of cells.
+std::string markdownTable(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);
+
+// Markdown: an image link to a plot, or a note that it was not drawn.
+std::string plotLink(bool drawn, const std::string& png, const std::string& caption);
+
 }  // namespace mixsph

@@ -9,6 +9,8 @@
 
 #include "core/error.hpp"
 #include "experiments/experiment.hpp"
+#include "experiments/experiment_support.hpp"
+#include "experiments/walls.hpp"
 #include "experiments/validation.hpp"
 #include "io/gnuplot.hpp"
 #include "io/ply_writer.hpp"
@@ -25,36 +27,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string path(const ExperimentOptions& o, const std::string& file) {
-  return (fs::path(o.out) / file).string();
-}
-
 std::string scenePath(const ExperimentOptions& o, const std::string& name) {
   return (fs::path(o.scenes) / (name + (o.quick ? "_small.json" : ".json"))).string();
-}
-
-void say(const ExperimentOptions& o, const std::string& text) {
-  if (o.verbose) std::fprintf(stderr, "mixsph experiment: %s\n", text.c_str());
-}
-
-// Markdown: a table from a header and rows of cells.
-std::string markdownTable(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
-  std::ostringstream md;
-  auto line = [&](const std::vector<std::string>& cells) {
-    md << "|";
-    for (const auto& c : cells) md << " " << c << " |";
-    md << "\n";
-  };
-  line(header);
-  md << "|";
-  for (std::size_t c = 0; c < header.size(); ++c) md << "---|";
-  md << "\n";
-  for (const auto& r : rows) line(r);
-  return md.str();
-}
-
-std::string plotLink(bool drawn, const std::string& png, const std::string& caption) {
-  return drawn ? "![" + caption + "](" + png + ")\n\n" : "(" + png + " not drawn: gnuplot missing)\n\n";
 }
 
 // Runs a scene into `dir` (stats.csv, summary.json; frames only as the scene asks), calling
@@ -71,34 +45,47 @@ RunResult runInto(const Scene& scene, const std::string& source, const std::stri
   return r;
 }
 
-// ---- correction: the transport dam break with each correction mode (Fig. 10, 11).
+// ---- correction: the transport dam break with each correction mode (Fig. 10, 11), and a
+// three-phase, diffusive one.
 
-void correctionExperiment(const ExperimentOptions& o) {
-  const std::vector<std::string> modes{"lambda", "old", "none"};
-  const std::string file = scenePath(o, "transport");
-  std::vector<std::vector<std::string>> rows;
-  std::vector<RunResult> results;
-  std::vector<double> minAlpha;
-  double endTime = 0;
+// One mode's run: the largest relative volume error of each phase, the smallest fraction
+// before the clamp, the mean number of clamped particles per step, the stage times.
+struct CorrectionRun {
+  std::string mode;
+  RunResult result;
+  double minAlpha = 1, clampedPerStep = 0;
+};
+
+struct CorrectionRuns {
+  std::vector<CorrectionRun> runs;
+  bool drewVolume = false, drewAlpha = false;
+};
+
+// Runs `scene(mode)` for each mode into dir/mode, and plots the volume error and the smallest
+// fraction of all of them (prefix + volume_error.png, prefix + min_alpha.png).
+CorrectionRuns runCorrectionModes(const ExperimentOptions& o, const std::vector<std::string>& modes,
+                                  const std::function<Scene(const std::string&)>& scene, const std::string& source,
+                                  const std::string& dir, const std::string& prefix, const std::string& title) {
+  CorrectionRuns out;
+  std::vector<CorrectionRun>& runs = out.runs;
   for (const std::string& mode : modes) {
-    std::vector<std::string> set{"model.transport.correction=" + mode, "output.formats=[]"};
-    if (o.endTime || o.quick) set.push_back("time.end=" + std::to_string(o.endTime.value_or(0.5)));
-    const Scene scene = loadScene(file, set);
-    endTime = scene.time.end;
-    say(o, "correction: " + scene.name + " with `" + mode + "`");
-    double lowest = 1;
-    results.push_back(runInto(scene, file, path(o, mode), o, [&](const MixtureSolver&, const FrameRecord& f) {
-      for (double a : f.minAlpha) lowest = std::min(lowest, a);
-    }));
-    minAlpha.push_back(lowest);
+    const Scene sc = scene(mode);
+    say(o, "correction: " + sc.name + " with `" + mode + "`");
+    CorrectionRun run{mode, {}, 1, 0};
+    std::uint64_t lastStep = 0;
+    run.result = runInto(sc, source, path(o, dir + mode), o, [&](const MixtureSolver&, const FrameRecord& f) {
+      for (double a : f.minAlpha) run.minAlpha = std::min(run.minAlpha, a);
+      run.clampedPerStep += f.clampedParticles * double(f.step - lastStep);  // a frame's mean per step
+      lastStep = f.step;
+    });
+    run.clampedPerStep /= double(std::max<std::uint64_t>(run.result.steps, 1));
+    runs.push_back(run);
   }
-  // One plot of |volume error| of every phase and mode; one of min alpha (before the clamp).
-  const std::size_t phases = results[0].maxVolumeError.size();
-  Plot volume{
-      "Relative volume error per phase (transport dam break)", "time (s)", "|volume_k / volume_k(0) - 1|", true, {}};
-  Plot alpha{"Smallest phase fraction before the clamp", "time (s)", "min alpha_k", false, {}};
+  const std::size_t phases = runs[0].result.maxVolumeError.size();
+  Plot volume{"Relative volume error per phase (" + title + ")", "time (s)", "|volume_k / volume_k(0) - 1|", true, {}};
+  Plot alpha{"Smallest phase fraction before the clamp (" + title + ")", "time (s)", "min alpha_k", false, {}};
   for (const std::string& mode : modes) {
-    const std::string csv = path(o, mode + "/stats.csv");
+    const std::string csv = path(o, dir + mode + "/stats.csv");
     const StatsTable t = StatsTable::read(csv);
     for (std::size_t k = 0; k < phases; ++k) {
       volume.lines.push_back({csv, int(t.index("time")) + 1, int(t.index("volume_rel_error_" + std::to_string(k))) + 1,
@@ -107,31 +94,104 @@ void correctionExperiment(const ExperimentOptions& o) {
                              mode + ", phase " + std::to_string(k)});
     }
   }
-  const bool drewVolume = drawPlot(volume, path(o, "volume_error.png"));
-  const bool drewAlpha = drawPlot(alpha, path(o, "min_alpha.png"));
+  out.drewVolume = drawPlot(volume, path(o, prefix + "volume_error.png"));
+  out.drewAlpha = drawPlot(alpha, path(o, prefix + "min_alpha.png"));
+  return out;
+}
 
+// The runs as a table (one row a mode; `paper` the paper's figures, if any) and as CSV.
+std::string correctionTable(const ExperimentOptions& o, const std::vector<CorrectionRun>& runs,
+                            const std::vector<std::string>& paper, const std::string& csv) {
+  const std::size_t phases = runs[0].result.maxVolumeError.size();
   Table summary;
-  summary.columns = {"mode", "max_volume_error", "min_alpha", "ms_transport", "ms_step"};
-  const char* paper[] = {"~1e-4 (Fig. 11); transport 10.26, step 19.02", "~1e-2; step 13.10", "larger; step 13.03"};
-  for (std::size_t m = 0; m < modes.size(); ++m) {
-    const RunResult& r = results[m];
+  summary.columns = {"mode", "max_volume_error"};
+  for (std::size_t k = 0; k < phases; ++k) summary.columns.push_back("volume_error_" + std::to_string(k));
+  summary.columns.insert(summary.columns.end(), {"min_alpha", "clamped_per_step", "ms_transport", "ms_step"});
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t m = 0; m < runs.size(); ++m) {
+    const CorrectionRun& run = runs[m];
+    const RunResult& r = run.result;
     const double err = *std::max_element(r.maxVolumeError.begin(), r.maxVolumeError.end());
-    summary.add({double(m), err, minAlpha[m], r.meanMs.transport, r.meanMs.step});
-    rows.push_back({"`" + modes[m] + "`", formatNumber(err, 3), formatNumber(minAlpha[m], 3),
-                    formatNumber(r.meanMs.transport, 3), formatNumber(r.meanMs.step, 3), paper[m]});
+    std::vector<double> values{double(m), err};
+    std::string perPhase;
+    for (std::size_t k = 0; k < phases; ++k) {
+      values.push_back(r.maxVolumeError[k]);
+      perPhase += (k ? " / " : "") + formatNumber(r.maxVolumeError[k], 2);
+    }
+    values.insert(values.end(), {run.minAlpha, run.clampedPerStep, r.meanMs.transport, r.meanMs.step});
+    summary.add(values);
+    std::vector<std::string> row{"`" + run.mode + "`",
+                                 perPhase,
+                                 formatNumber(run.minAlpha, 3),
+                                 formatNumber(run.clampedPerStep, 4),
+                                 formatNumber(r.meanMs.transport, 3),
+                                 formatNumber(r.meanMs.step, 3)};
+    if (!paper.empty()) row.push_back(paper[m]);
+    rows.push_back(row);
   }
-  summary.write(path(o, "summary.csv"));
+  summary.write(path(o, csv));
+  std::vector<std::string> header{
+      "mode", "max volume error per phase", "min alpha", "clamped per step", "transport ms", "step ms"};
+  if (!paper.empty()) header.push_back("paper (GTX 1080)");
+  return markdownTable(header, rows);
+}
+
+void correctionExperiment(const ExperimentOptions& o) {
+  const std::vector<std::string> modes{"lambda", "limiter", "old", "none"};
+  const std::optional<double> end = o.endTime ? o.endTime : o.quick ? std::optional<double>(0.5) : std::nullopt;
+
+  // The paper's scene: two phases, no diffusion.
+  const std::string file = scenePath(o, "transport");
+  double endTime = 0;
+  auto twoPhases = [&](const std::string& mode) {
+    std::vector<std::string> set{"model.transport.correction=" + mode, "output.formats=[]"};
+    if (end) set.push_back("time.end=" + std::to_string(*end));
+    const Scene scene = loadScene(file, set);
+    endTime = scene.time.end;
+    return scene;
+  };
+  const CorrectionRuns two = runCorrectionModes(o, modes, twoPhases, file, "", "", "transport dam break");
+
+  // Three phases with diffusion (scenes/transport_three_phases.json): 20,000 steps (under a minute a mode), or 5,000 with --quick;
+  // --end-time sets the paper's scene alone.
+  const std::string threeFile = (std::filesystem::path(o.scenes) / "transport_three_phases.json").string();
+  double endThree = 0;
+  auto threePhases = [&](const std::string& mode) {
+    std::vector<std::string> set{"model.transport.correction=" + mode, "output.formats=[]"};
+    if (o.quick) set.push_back("time.end=0.5");
+    const Scene scene = loadScene(threeFile, set);
+    endThree = scene.time.end;
+    return scene;
+  };
+  const CorrectionRuns three = runCorrectionModes(o, modes, threePhases, threeFile, "three_phases/",
+                                                  "three_phases_", "three-phase dam break, C_d = 0.0005");
+
+  const std::vector<std::string> paper{"~1e-4 (Fig. 11); transport 10.26, step 19.02", "", "~1e-2; step 13.10",
+                                       "larger; step 13.03"};
+  const auto byMode = [](const CorrectionRuns& r, const std::string& mode) -> const RunResult& {
+    return std::find_if(r.runs.begin(), r.runs.end(), [&](const CorrectionRun& c) { return c.mode == mode; })->result;
+  };
   std::ostringstream md;
-  md << "# correction: volume error of the transport dam break\n\n"
-     << "Scene `" << file << "` to " << endTime << " s, " << results[0].steps << " steps, "
-     << resolvedThreadCount(o.policy) << " threads. Largest relative volume error of any phase over the run, the "
-     << "smallest fraction before the clamp, and the mean stage times per step (ms):\n\n"
-     << markdownTable({"mode", "max volume error", "min alpha", "transport ms", "step ms", "paper (GTX 1080)"}, rows)
-     << "\nlambda / none transport time: " << formatNumber(results[0].meanMs.transport / results[2].meanMs.transport, 3)
-     << " (paper: 10.26 / (13.03 - 19.02 + 10.26) = 2.4 from its step times)\n\n"
-     << plotLink(drewVolume, "volume_error.png", "volume error") << plotLink(drewAlpha, "min_alpha.png", "min alpha")
-     << "Run folders: `lambda/`, `old/`, `none/` (stats.csv, summary.json); `mixsph plot lambda old none --out cmp` "
-        "draws them side by side too.\n";
+  md << "# correction: volume error of the transport dam breaks\n\n"
+     << resolvedThreadCount(o.policy) << " threads. Per mode: the largest relative volume error of each phase over "
+     << "the run, the smallest fraction before the clamp, the mean number of particles clamped per step, and the "
+     << "mean stage times per step (ms).\n\n"
+     << "## Two phases (the paper's Fig. 10, 11)\n\n"
+     << "Scene `" << file << "` to " << endTime << " s, " << two.runs[0].result.steps << " steps:\n\n"
+     << correctionTable(o, two.runs, paper, "summary.csv") << "\nlambda / none transport time: "
+     << formatNumber(byMode(two, "lambda").meanMs.transport / byMode(two, "none").meanMs.transport, 3)
+     << " (paper: 10.26 / (13.03 - 19.02 + 10.26) = 2.4 from its step times); limiter / lambda: "
+     << formatNumber(byMode(two, "limiter").meanMs.transport / byMode(two, "lambda").meanMs.transport, 3) << "\n\n"
+     << plotLink(two.drewVolume, "volume_error.png", "volume error")
+     << plotLink(two.drewAlpha, "min_alpha.png", "min alpha") << "## Three phases with diffusion\n\n"
+     << "Densities 600, 1000 and 1400 kg/m^3, a third each, k_d = 1, C_d = 0.0005, " << three.runs[0].result.steps
+     << " steps to " << endThree << " s (scene `" << threeFile << "`):\n\n"
+     << correctionTable(o, three.runs, {}, "three_phases/summary.csv") << "\nlimiter / lambda transport time: "
+     << formatNumber(byMode(three, "limiter").meanMs.transport / byMode(three, "lambda").meanMs.transport, 3) << "\n\n"
+     << plotLink(three.drewVolume, "three_phases_volume_error.png", "volume error, three phases")
+     << plotLink(three.drewAlpha, "three_phases_min_alpha.png", "min alpha, three phases")
+     << "Run folders: `lambda/`, `limiter/`, `old/`, `none/` and the same under `three_phases/` (stats.csv, "
+        "summary.json); `mixsph plot lambda limiter old none --out cmp` draws them side by side too.\n";
   writeText(path(o, "report.md"), md.str());
 }
 
@@ -351,7 +411,9 @@ void table1Experiment(const ExperimentOptions& o) {
 
 const std::vector<Experiment>& experiments() {
   static const std::vector<Experiment> all{
-      {"correction", "transport dam break with the lambda, old and no correction: volume error (Fig. 10, 11)",
+      {"correction",
+       "transport dam breaks (two phases; three with diffusion) with the lambda, limiter, old and no correction: "
+       "volume error (Fig. 10, 11)",
        correctionExperiment},
       {"unmixing", "unmixing cube with the dynamic and the equilibrium model: separation over time (Fig. 9)",
        unmixingExperiment},
@@ -359,6 +421,8 @@ const std::vector<Experiment>& experiments() {
        terminalDriftExperiment},
       {"drag-relaxation", "a slip decaying by drag against the analytic rate, momentum kept", dragRelaxationExperiment},
       {"hydrostatic", "columns at rest: pressure against rho g (H - y), fractions unchanged", hydrostaticExperiment},
+      {"walls", "a tank at rest, impacts at a wall, an edge and a corner, a dam break front: default and first walls",
+       wallsExperiment},
       {"table1", "mixsph bench over the shipped scenes, as the paper's Table 1", table1Experiment},
   };
   return all;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "io/simulation.hpp"
 #include "mixture/diagnostics.hpp"
@@ -287,6 +288,29 @@ Separation measureSeparation(const MixtureSolver& s) {
     if (x.y[i] > d.centroid[1].y) above += light;
   }
   return {total > 0 ? above / total : 0, d.centroid[0].y - d.centroid[1].y};
+}
+
+double massAbove(const MixtureSolver& s, double height) {
+  const auto x = s.store().get(s.fields().x);
+  const auto a = s.store().get(s.fields().alpha);
+  const auto rhoK = s.phases().restDensities();
+  const Index K = s.phases().count();
+  double mass = 0;
+  for (Index i = 0; i < s.particleCount(); ++i)
+    if (x.y[i] > height)
+      for (Index k = 0; k < K; ++k) mass += double(a[std::size_t(i) * K + k]) * double(rhoK[k]);
+  return mass * s.params().restVolume();
+}
+
+UnmixingStart measureUnmixingStart(MixtureSolver& s, double sprayHeight) {
+  UnmixingStart r{std::numeric_limits<double>::infinity(), 0};
+  for (int step = 1; s.time() < 0.4 - 1e-9; ++step) {
+    s.step();
+    if (step % 20 == 0 && !std::isfinite(r.separationTime) && measureSeparation(s).lightAboveHeavy >= 0.95)
+      r.separationTime = s.time();
+  }
+  r.sprayMass = massAbove(s, sprayHeight);
+  return r;
 }
 
 }  // namespace mixsph

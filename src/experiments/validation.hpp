@@ -58,4 +58,16 @@ struct Separation {
 };
 Separation measureSeparation(const MixtureSolver& solver);
 
+// Mass of fluid (sum_k alpha_k rho_k V0 over the particles) above a height (along y), in kg.
+double massAbove(const MixtureSolver& solver, double height);
+
+// The first 0.4 s of an unmixing scene: the separation time (the first multiple of 20 steps at
+// which 95 % of the light phase's volume lies above the heavy phase's centroid; infinity if
+// not reached) and the spray, the mass above `sprayHeight` at 0.4 s (in unmixing_small, fluid
+// thrown above a block that settles about 0.12 m high).
+struct UnmixingStart {
+  double separationTime = 0, sprayMass = 0;
+};
+UnmixingStart measureUnmixingStart(MixtureSolver& solver, double sprayHeight = 0.35);
+
 }  // namespace mixsph

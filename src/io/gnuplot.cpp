@@ -42,12 +42,19 @@ bool drawPlot(const Plot& plot, const std::string& png, int width, int height) {
   gp << "plot ";
   for (std::size_t l = 0; l < plot.lines.size(); ++l) {
     const PlotLine& line = plot.lines[l];
-    const int y = line.yColumn;
+    // y as a gnuplot expression: a column, or the sum of two.
+    std::ostringstream y;
+    if (line.yPlusColumn > 0)
+      y << "($" << line.yColumn << " + $" << line.yPlusColumn << ")";
+    else
+      y << "$" << line.yColumn;
     gp << (l ? ", " : "") << quoted(line.csv) << " using " << line.xColumn << ":";
     if (plot.logY)
-      gp << "(abs($" << y << ") > 1e-14 ? abs($" << y << ") : 1e-14)";
+      gp << "(abs(" << y.str() << ") > 1e-14 ? abs(" << y.str() << ") : 1e-14)";
+    else if (line.yPlusColumn > 0)
+      gp << y.str();
     else
-      gp << y;
+      gp << line.yColumn;
     // `every ::1` skips the header line, which gnuplot counts as an (invalid) point.
     gp << " every ::" << line.firstRow + 1 << " with lines lw 2";
     if (line.color > 0) gp << " lc " << line.color;

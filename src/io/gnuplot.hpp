@@ -16,6 +16,7 @@ struct PlotLine {
   int color = 0;                 // gnuplot line type whose colour is used, 1-based; 0: the next in order
   int dash = 0;                  // gnuplot dash type: 1 solid, 2 dashed, 3 short dashes, ...; 0: solid
   std::size_t firstRow = 0;      // data rows left out before this one (0-based, header not counted)
+  int yPlusColumn = 0;           // > 0: the line draws column yColumn + column yPlusColumn (e.g. a total)
 };
 struct Plot {
   std::string title, xLabel, yLabel;  // gnuplot enhanced text: V_k, 10^{-3}

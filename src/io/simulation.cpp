@@ -13,10 +13,17 @@
 
 namespace mixsph {
 
+bool scenePutsEnergyIn(const Scene&) {
+  // Inflow (emitters) and prescribed wall motion do work on the fluid; answer true here for a
+  // scene that has either, once they exist.
+  return false;
+}
+
 Simulation::Simulation(Scene scene, std::string source, ExecutionPolicy policy)
     : scene_(std::move(scene)), source_(std::move(source)) {
   solver_ = makeSolver(scene_, source_, policy);
   volume0_ = diagnose(*solver_).volume;
+  energyInput_ = scenePutsEnergyIn(scene_);
 }
 
 std::uint64_t Simulation::totalSteps(const RunLimits& limits) const {
@@ -38,6 +45,8 @@ FrameRecord Simulation::record(std::uint64_t frame, const StageTimes& msPerStep,
   r.maxSpeed = d.maxSpeed;
   r.meanDensityError = d.meanDensityError;
   r.maxDensityError = d.maxDensityError;
+  r.kineticEnergy = d.kineticEnergy;
+  r.potentialEnergy = d.potentialEnergy;
   r.volume = d.volume;
   r.minAlpha = minAlpha.empty() ? d.minAlpha : minAlpha;
   for (std::size_t k = 0; k < d.volume.size(); ++k)
@@ -61,14 +70,24 @@ RunResult Simulation::run(const RunLimits& limits, RunOutput* output, ProgressSi
   std::uint64_t frameSteps = 0;
   std::vector<double> minAlpha(K, std::numeric_limits<double>::max());
 
+  const FrameRecord first = record(0, {}, {}, 0, 0);
+  const SolverParams& params = solver_->params();
+  EnergyWatch energy(
+      first.kineticEnergy + first.potentialEnergy,
+      EnergyWatch::referenceFloor(diagnose(*solver_).mass, norm(params.gravity), params.supportRadius()));
   auto emit = [&](const FrameRecord& r) {
     for (Index k = 0; k < K; ++k)
       result.maxVolumeError[k] = std::max(result.maxVolumeError[k], std::abs(r.volumeRelError[k]));
+    const std::optional<std::string> warning = energy.observe(r.frame, r.time, r.kineticEnergy + r.potentialEnergy);
+    if (warning && !energyInput_) {
+      result.warnings.push_back(*warning);
+      if (progress) progress->warn(*warning);
+    }
     if (output) output->writeFrame(*solver_, r);
     if (onFrame) onFrame(r);
     ++result.frames;
   };
-  emit(record(0, {}, {}, 0, 0));
+  emit(first);
   double corrected = 0, clamped = 0;
   std::uint64_t frame = 0;
   try {
@@ -104,6 +123,11 @@ RunResult Simulation::run(const RunLimits& limits, RunOutput* output, ProgressSi
     result.failure = e.what();
   }
   if (progress) progress->finish();
+  result.energy = {.initial = energy.initial(),
+                   .final = energy.last(),
+                   .reference = energy.reference(),
+                   .largestGrowth = energy.largestGrowth(),
+                   .checked = !energyInput_};
   result.steps = solver_->stepCount();
   result.wallSeconds = wall.seconds();
   if (result.steps > 0) {
@@ -150,6 +174,14 @@ schema::Json Simulation::summary(const RunResult& result) const {
                       {"transport", result.meanMs.transport},
                       {"step", result.meanMs.step}};
   j["max_volume_rel_error"] = errors;
+  // Kinetic + potential (J, stats.csv's columns): the first and last frame's, and the largest
+  // growth over the first in % of the reference energy (io/energy_watch.hpp).
+  j["energy"] = {{"initial_J", result.energy.initial},
+                 {"final_J", result.energy.final},
+                 {"reference_J", result.energy.reference},
+                 {"largest_growth_percent", 100 * result.energy.largestGrowth},
+                 {"growth_checked", result.energy.checked}};
+  j["warnings"] = result.warnings;
   j["derived"] = derivedValues(scene_);
   j["parameters"] = resolvedScene(scene_);
   return j;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/parallel.hpp"
+#include "io/energy_watch.hpp"
 #include "io/run_output.hpp"
 #include "mixture/mixture_solver.hpp"
 #include "scene/scene.hpp"
@@ -26,6 +27,8 @@ class ProgressSink {
   virtual void update(double simTime, double endTime, std::uint64_t step, std::uint64_t totalSteps,
                       double wallSeconds) = 0;
   virtual void finish() = 0;
+  // A line the user must see whether progress is shown or not (a warning, without a prefix).
+  virtual void warn(const std::string& message) = 0;
 };
 
 struct RunResult {
@@ -35,6 +38,8 @@ struct RunResult {
   double wallSeconds = 0;
   StageTimes meanMs;                   // per step, over the run
   std::vector<double> maxVolumeError;  // per phase, max over frames of |volume_rel_error|
+  EnergyReport energy;                 // kinetic + potential over the frames (io/energy_watch.hpp)
+  std::vector<std::string> warnings;   // each also told to the progress sink as it happens
 };
 
 class Simulation {
@@ -57,6 +62,11 @@ class Simulation {
   // summary.json for a finished (or failed) run.
   schema::Json summary(const RunResult& result) const;
 
+  // Whether something puts energy into the fluid (inflow, moving walls), so that its total energy
+  // may rightly grow and run() does not warn when it does. Starts as scenePutsEnergyIn(scene).
+  bool energyInput() const { return energyInput_; }
+  void setEnergyInput(bool on) { energyInput_ = on; }
+
  private:
   FrameRecord record(std::uint64_t frame, const StageTimes& msPerStep, const std::vector<double>& minAlpha,
                      double corrected, double clamped);
@@ -65,6 +75,11 @@ class Simulation {
   std::string source_;
   std::unique_ptr<MixtureSolver> solver_;
   std::vector<double> volume0_;
+  bool energyInput_ = false;
 };
+
+// The hook for scenes that do work on the fluid: true where the scene has inflow or moving walls
+// (none exists yet, so always false); such runs skip the energy-growth warning.
+bool scenePutsEnergyIn(const Scene& scene);
 
 }  // namespace mixsph

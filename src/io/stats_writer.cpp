@@ -6,7 +6,8 @@
 namespace mixsph {
 
 std::string StatsWriter::header(Index phases) {
-  std::string h = "frame,step,time,n_fluid,dt,max_speed,mean_density_error,max_density_error";
+  std::string h =
+      "frame,step,time,n_fluid,dt,max_speed,mean_density_error,max_density_error,kinetic_energy,potential_energy";
   for (Index k = 0; k < phases; ++k) {
     const std::string s = std::to_string(k);
     h += ",volume_" + s + ",volume_rel_error_" + s + ",min_alpha_" + s;
@@ -24,7 +25,7 @@ StatsWriter::StatsWriter(const std::string& path, Index phases) : out_(path), pa
 void StatsWriter::write(const FrameRecord& r) {
   out_ << r.frame << ',' << r.step << ',' << std::setprecision(9) << r.time << ',' << r.fluidCount << ','
        << std::setprecision(6) << r.dt << ',' << r.maxSpeed << ',' << std::setprecision(6) << r.meanDensityError << ','
-       << r.maxDensityError;
+       << r.maxDensityError << ',' << std::setprecision(10) << r.kineticEnergy << ',' << r.potentialEnergy;
   for (std::size_t k = 0; k < r.volume.size(); ++k)
     out_ << ',' << std::setprecision(10) << r.volume[k] << ',' << std::setprecision(6) << r.volumeRelError[k] << ','
          << r.minAlpha[k];

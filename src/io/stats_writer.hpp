@@ -1,10 +1,17 @@
 #pragma once
 // stats.csv: one row per output frame. Columns:
 //   frame,step,time,n_fluid,dt,max_speed,mean_density_error,max_density_error,
+//   kinetic_energy,potential_energy,
 //   then per phase k: volume_k,volume_rel_error_k,min_alpha_k,
 //   then ms_neighbors,ms_density,ms_momentum,ms_transport,ms_step,
 //   then corrected_particles,clamped_particles
 // density error: rho_i / rho_m,i - 1 over the fluid particles (mean and max);
+// kinetic_energy = sum_i sum_k 1/2 m_k,i |u_k,i|^2 and potential_energy = sum_i sum_k m_k,i
+// (-g . (x_i - x_ref)), in J, with the phase masses m_k,i = alpha_k,i rho_k V0 and phase
+// velocities u_k,i; x_ref is the corner of the domain lowest along g (with g = (0, -9.81, 0) the
+// domain's lower corner, so the potential energy is m |g| (y - domain.min.y)), which makes the
+// potential energy >= 0 for fluid inside the domain; their sum is the mechanical energy, which in
+// a closed scene only decreases (mixture/diagnostics.hpp; io/energy_watch.hpp warns otherwise);
 // volume_k = sum_i alpha_k,i V0 and volume_rel_error_k = (volume_k - volume_k at frame 0) /
 // volume_k at frame 0; min_alpha_k: the smallest alpha_k the transport predicted before
 // clamping, over the frame's steps (at frame 0, the smallest initial fraction); ms_*: the
@@ -27,6 +34,7 @@ struct FrameRecord {
   double time = 0, dt = 0;
   Index fluidCount = 0;
   double maxSpeed = 0, meanDensityError = 0, maxDensityError = 0;
+  double kineticEnergy = 0, potentialEnergy = 0;  // J
   std::vector<double> volume, volumeRelError, minAlpha;
   StageTimes msPerStep;
   double correctedParticles = 0, clampedParticles = 0;

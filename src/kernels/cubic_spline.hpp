@@ -55,4 +55,23 @@ class CubicSplineKernel {
   Real h_, h2_, invH_, k_, minR_;
 };
 
+// V0 sum_j W(x_i - x_j) over an infinite lattice of the given steps per axis, j = i included,
+// with the lattice compressed by the factor `squeeze` along the unit vector `along`: the density
+// ratio of fluid at rest on it (V0 the rest volume). For a cubic lattice of the particle spacing
+// it is a little under 1 (about 1 - 3e-5 for h = 2 s).
+inline double latticeDensityRatio(const CubicSplineKernel& kernel, const Vec3d& step, double V0,
+                                  const Vec3d& along = {0, 1, 0}, double squeeze = 1) {
+  const double h = kernel.supportRadius() / std::min(1.0, squeeze);
+  const int ra = int(std::ceil(h / step.x)), rb = int(std::ceil(h / step.y)), rc = int(std::ceil(h / step.z));
+  double sum = 0;
+  for (int a = -ra; a <= ra; ++a)
+    for (int b = -rb; b <= rb; ++b)
+      for (int c = -rc; c <= rc; ++c) {
+        Vec3d x(a * step.x, b * step.y, c * step.z);
+        x -= along * ((1 - squeeze) * dot(x, along));
+        sum += kernel.W(Real(std::sqrt(dot(x, x))));
+      }
+  return sum * V0;
+}
+
 }  // namespace mixsph

@@ -147,6 +147,8 @@ void MixtureSolver::computeForces() {
                                 s.get(fields_.rho),
                                 s.get(fields_.p),
                                 s.get(fields_.rhoM),
+                                &neighbors_,
+                                Real(params_.viscosity),
                                 Real(params_.wallViscosity),
                                 epsH2,
                                 Vec3(params_.gravity)};
@@ -188,7 +190,7 @@ void MixtureSolver::advect() {
   });
 }
 
-void MixtureSolver::transportPhases() {
+TransportInputs MixtureSolver::transportInputs() const {
   const FieldStore& s = store_;
   const Real h = kernel_.supportRadius();
   TransportInputs in;
@@ -202,7 +204,17 @@ void MixtureSolver::transportPhases() {
   in.x = s.get(fields_.x);
   in.alpha = s.get(fields_.alpha);
   in.drift = s.get(fields_.drift);
+  return in;
+}
+
+void MixtureSolver::transportPhases() {
+  const FieldStore& s = store_;
+  const TransportInputs in = transportInputs();
   transportReport_ = transport_.transport(policy_, in, store_.get(fields_.alphaNext));
+  // carry_momentum: the volume that moved brings its phase velocity (the u_k . grad u_k term the
+  // paper drops), from the same fluxes; it reads alpha^n, so before the swap.
+  if (params_.transport.carryMomentum)
+    transport_.carryMomentum(policy_, in, store_.get(fields_.uk), s.get(fields_.u), Real(params_.phaseThreshold));
   store_.swap(fields_.alpha, fields_.alphaNext);
 }
 

@@ -81,6 +81,9 @@ class MixtureSolver {
   Index removedParticles() const { return removed_; }
   const StageTimes& lastStepTimes() const { return times_; }
   const TransportReport& lastTransport() const { return transportReport_; }
+  // What the phase transport reads, from the current state (step 8; also for the benchmarks and
+  // the transport's tests).
+  TransportInputs transportInputs() const;
   // Bytes the solver holds between steps, by part.
   struct MemoryUse {
     std::size_t fields, neighbors, walls, transport, sort;

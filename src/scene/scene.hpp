@@ -11,6 +11,11 @@
 
 namespace mixsph {
 
+// c_CFL when a scene gives neither a step nor a factor: the paper's step (0.1 ms at h = 0.01 m,
+// c_s = 88.5 m/s is 0.885). The explicit step's acoustic limit for h = 2 s lies just above: a
+// tank at rest stays calm at 0.9, rings at 1.0 and blows up at 1.2 (docs/validation.md, walls).
+inline constexpr double kDefaultCfl = 0.9;
+
 struct TimeSpec {
   std::optional<double> step;  // dt (s); or
   std::optional<double> cfl;   // c_CFL with dt = c_CFL h / c_s (the paper: 0.5 to 2)
@@ -34,6 +39,12 @@ struct WallSpec {
   int layers = 2;                       // boundary particle layers (a second layer stops splashes)
 };
 
+// How the fluid starts (docs/scene-reference.md, `initial`).
+struct InitialSpec {
+  bool fitToWalls = true;   // lattice at the same distance from every wall a fluid box touches
+  bool hydrostatic = true;  // layers compressed to the hydrostatic pressure of their depth
+};
+
 struct OutputSpec {
   std::vector<std::string> formats{"ply"};  // frame formats
 };
@@ -47,6 +58,7 @@ struct Scene {
   Box domain{{0, 0, 0}, {1, 1, 1}};
   std::vector<FluidBlockSpec> fluid;
   std::vector<WallSpec> walls;
+  InitialSpec initial;
   OutputSpec output;
 };
 

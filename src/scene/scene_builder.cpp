@@ -1,10 +1,11 @@
 #include "scene/scene_builder.hpp"
 
-#include "boundaries/akinci_boundary.hpp"
+#include "boundaries/particle_walls.hpp"
 #include "boundaries/wall_sampling.hpp"
 #include "core/error.hpp"
 #include "neighbors/cell_sort.hpp"
 #include "neighbors/neighbor_list.hpp"
+#include "scene/initial_fluid.hpp"
 #include "scene/schema.hpp"
 
 namespace mixsph {
@@ -62,9 +63,14 @@ SampledScene sampleScene(const Scene& scene, const std::string& where) {
   const double spacing = scene.solver.spacing;
   const Index K = Index(scene.phases.size());
   std::vector<Index> blockOf;
+  const CubicSplineKernel kernel(Real(scene.solver.supportRadius()));
+  std::vector<LatticeResponse> lattices;  // per particle, of its block's lattice
   for (std::size_t b = 0; b < scene.fluid.size(); ++b) {
     const FluidBlockSpec& block = scene.fluid[b];
-    const auto points = sampleFluidBox(block.min, block.max, spacing);
+    const BoxContact contact =
+        scene.initial.fitToWalls ? wallContacts(block.min, block.max, scene.walls, spacing) : BoxContact{};
+    const FluidLattice lattice = sampleFluidBox(block.min, block.max, spacing, contact);
+    const auto& points = lattice.points;
     if (points.empty())
       throw InputError(where + ": " + schema::elementPath("fluid", b),
                        "the box is thinner than the particle spacing and holds no particle");
@@ -74,6 +80,9 @@ SampledScene sampleScene(const Scene& scene, const std::string& where) {
       for (Index k = 0; k < K; ++k) s.fluid.alpha.push_back(Real(block.fractions[k]));
       blockOf.push_back(Index(b));
     }
+    if (scene.initial.hydrostatic)
+      lattices.insert(lattices.end(), points.size(),
+                      latticeResponse(kernel, lattice.step, scene.solver.restVolume(), scene.solver.gravity));
   }
   for (std::size_t w = 0; w < scene.walls.size(); ++w) {
     const WallSpec& wall = scene.walls[w];
@@ -83,6 +92,9 @@ SampledScene sampleScene(const Scene& scene, const std::string& where) {
     s.walls.append(samples);
     s.wallOf.insert(s.wallOf.end(), samples.x.size(), Index(w));
   }
+  if (scene.initial.hydrostatic)
+    compressHydrostatically(s.fluid, PhaseTable(scene.phases), scene.solver.resolvedStiffness(), scene.solver.gravity,
+                            spacing, lattices);
   checkClearOfWalls(s, scene, blockOf, where);
   return s;
 }
@@ -91,8 +103,12 @@ std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string&
   SampledScene s = sampleScene(scene, where);
   std::unique_ptr<BoundaryModel> walls;
   switch (scene.solver.boundary) {
-    case BoundaryMethod::Akinci:
-      walls = std::make_unique<AkinciBoundary>(BoundaryParticles(std::move(s.walls)));
+    case BoundaryMethod::Extrapolated:
+      walls = std::make_unique<ParticleWalls>(BoundaryParticles(std::move(s.walls)), WallPressure::Extrapolated);
+      break;
+    case BoundaryMethod::Mirrored:
+      walls = std::make_unique<ParticleWalls>(BoundaryParticles(std::move(s.walls)), WallPressure::Mirrored);
+      break;
   }
   return std::make_unique<MixtureSolver>(scene.solver, PhaseTable(scene.phases), std::move(s.fluid), std::move(walls),
                                          policy);

@@ -121,7 +121,7 @@ void validateRelations(Scene& s) {
   SolverParams& sp = s.solver;
   sp.domain = s.domain;
   const double h = sp.supportRadius();
-  sp.timeStep = s.time.step ? *s.time.step : s.time.cfl.value_or(1.0) * h / sp.speedOfSound;
+  sp.timeStep = s.time.step ? *s.time.step : s.time.cfl.value_or(kDefaultCfl) * h / sp.speedOfSound;
   check(s.time.end >= sp.timeStep, "time.end", "must be at least one time step");
 
   // The grid of the neighbour search must stay of a sensible size.

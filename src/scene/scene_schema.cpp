@@ -43,17 +43,28 @@ Object<Scene> buildSceneSchema() {
   transport
       .choice("correction", &TransportParams::correction,
               {{"lambda", TransportCorrection::Lambda},
+               {"limiter", TransportCorrection::Limiter},
                {"old", TransportCorrection::OldFix},
                {"none", TransportCorrection::None}},
-              {.doc = "`lambda`: the paper's iterative flux scaling; `old`: cancel a pair's drift flux that alone "
-                      "would go negative (Jiang et al. 2020); `none`: clamp negatives and renormalise."})
+              {.doc = "`lambda`: the paper's iterative flux scaling (Algorithm 2); `limiter`: one pass that scales "
+                      "each particle's outflows to the volume it holds, so no fraction goes negative and every "
+                      "phase is conserved, for any number of phases and any diffusion; `old`: cancel a pair's "
+                      "drift flux that alone would go negative (Jiang et al. 2020); `none`: clamp negatives and "
+                      "renormalise."})
       .integer("max_iterations", &TransportParams::maxIterations,
                {.doc = "Lambda updates per step (the paper's max_iter).", .min = 0, .max = 100})
       .boolean("keep_fluxes", &TransportParams::keepFluxes,
                {.doc = "Lambda: evaluate the pairs' fluxes again in each correction (the default), or keep them "
                        "from the first prediction, in 16 bits (about 60 B more per particle; the transport is about "
                        "a quarter faster where a third of the particles go negative, as in a splash, and the "
-                       "rounding costs some conservation)."});
+                       "rounding costs some conservation)."})
+      .boolean("carry_momentum", &TransportParams::carryMomentum,
+               {.doc = "Phase volume that moves into a particle brings its phase velocity: after the transport, "
+                       "u_k becomes the volume-weighted mean of the volume that stayed and the volume that came in "
+                       "(the u_k . grad u_k term the paper drops, in donor-cell form), so the transport keeps every "
+                       "phase's momentum (exactly with `limiter`). Off by default (the paper's model): the extra pass over "
+                       "the pairs costs about twice the transport's own time (unmixing.json: 14.3 against 4.9 ms "
+                       "per step)."});
 
   Object<SolverParams> model("the mixture model and its numerics");
   model
@@ -63,8 +74,12 @@ Object<Scene> buildSceneSchema() {
                       "drift of the previous model (Jiang et al. 2020)."})
       .choice("pressure", &SolverParams::pressure, {{"wcsph", PressureSolver::Wcsph}},
               {.doc = "Pressure solver: weakly compressible SPH with the Tait equation (Eq. 12)."})
-      .choice("boundary", &SolverParams::boundary, {{"akinci", BoundaryMethod::Akinci}},
-              {.doc = "Wall model: boundary particles with Akinci volumes and pressure mirroring."})
+      .choice("boundary", &SolverParams::boundary,
+              {{"extrapolated", BoundaryMethod::Extrapolated}, {"mirrored", BoundaryMethod::Mirrored}},
+              {.doc = "Wall model, boundary particles: `extrapolated`, the wall pressure extrapolated from the "
+                      "fluid's around each particle with the hydrostatic gradient (Adami et al. 2012); "
+                      "`mirrored`, the particle's own pressure mirrored onto the wall (Akinci et al. 2012), which "
+                      "feeds energy into fluid at rest at edges and corners (docs/validation.md)."})
       .number("speed_of_sound", &SolverParams::speedOfSound,
               {.unit = "m/s",
                .doc = "c_s; stiffness kappa = c_s^2 / 7 and dt = c_CFL h / c_s.",
@@ -76,8 +91,10 @@ Object<Scene> buildSceneSchema() {
               {.unit = "m^2/s", .doc = "eta of the artificial viscosity (Eq. 14).", .min = 0})
       .number("wall_viscosity", &SolverParams::wallViscosity,
               {.unit = "m^2/s",
-               .doc = "eta of the same viscosity against walls: wall friction, and the damping that "
-                      "keeps fast particles from piercing walls at large time steps; 0 = free slip.",
+               .doc = "Wall friction eta_w: the artificial viscosity of Eq. 14 against the walls' velocity (no "
+                      "slip), which slows fluid sliding along a wall. 0: frictionless walls, where the fluid's own "
+                      "`viscosity` acts on the normal part of the relative velocity only (free slip: impacts are "
+                      "damped, sliding is not).",
                .min = 0})
       .vector3("gravity", &SolverParams::gravity, {.unit = "m/s^2", .doc = "Gravitational acceleration g."})
       .object("drag", &SolverParams::drag, drag, {.doc = "Inter-phase drag."})
@@ -109,8 +126,10 @@ Object<Scene> buildSceneSchema() {
               {.unit = "s", .doc = "Time step dt. Give this or `cfl`, not both.", .min = 0, .minExclusive = true})
       .number("cfl", &TimeSpec::cfl,
               {.unit = "",
-               .doc = "c_CFL with dt = c_CFL h / c_s (the paper uses 0.5 to 2). Used when `step` is unset; "
-                      "1 if neither is given.",
+               .doc = "c_CFL with dt = c_CFL h / c_s. Used when `step` is unset; 0.9 if neither is given (the "
+                      "paper's 0.1 ms at s = 0.005 m is 0.885). The paper names 0.5 to 2, but for h = 2 s the "
+                      "explicit step's acoustic limit lies just above 0.9: fluid at rest rings at 1.0 and blows "
+                      "up at 1.2.",
                .min = 0,
                .max = 4,
                .minExclusive = true})
@@ -150,6 +169,18 @@ Object<Scene> buildSceneSchema() {
       .vector3("max", &WallSpec::max, {.unit = "m", .doc = "Upper corner.", .required = true})
       .integer("layers", &WallSpec::layers, {.doc = "Layers of boundary particles.", .min = 1, .max = 4});
 
+  Object<InitialSpec> initial("how the fluid starts");
+  initial
+      .boolean("fit_to_walls", &InitialSpec::fitToWalls,
+               {.doc = "A fluid box's lattice starts half a spacing from each wall face it lies against; where its "
+                       "extent is not a multiple of the spacing, the rest goes to the free side, or half to each "
+                       "side between two walls, so the particles sit at the same distance from every wall they "
+                       "touch (false: from the box's lower corner)."})
+      .boolean("hydrostatic", &InitialSpec::hydrostatic,
+               {.doc = "Each column of fluid is compressed along gravity so that its density is the hydrostatic one "
+                       "of its depth (Tait's equation inverted), as engineering SPH codes start: the fluid begins at "
+                       "rest instead of with a pressure shock (false: every particle at the rest spacing)."});
+
   Object<OutputSpec> output("what a run writes");
   output.strings("formats", &OutputSpec::formats,
                  {.doc = "Frame formats: `ply` (binary PLY) and `vtu` (VTK XML, with `frames.pvd` listing the frames "
@@ -168,6 +199,7 @@ Object<Scene> buildSceneSchema() {
                   {.doc = "Fluid regions.", .minItems = 1, .required = true})
       .taggedList("walls", &Scene::walls, &WallSpec::type, {{"tank", tank}, {"solid_box", solid}},
                   {.doc = "Walls sampled with boundary particles."})
+      .object("initial", &Scene::initial, initial, {.doc = "How the fluid starts."})
       .object("output", &Scene::output, output, {.doc = "Output."});
   return scene;
 }

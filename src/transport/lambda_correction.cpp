@@ -124,28 +124,10 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
       else
         negative_[i] = correctPrediction<kc, false>(in, kernel, i, lambda, before, updated, nullptr, pred);
     };
-    if (std::size_t(negatives) * 64 < std::size_t(n)) {
-      // Few updated (the usual case outside splashes): they and their neighbours are listed
-      // serially, in order, and only they are visited.
-      dirtyList_.clear();
-      auto mark = [&](Index j) {
-        if (!marked_[j]) {
-          marked_[j] = 1;
-          dirtyList_.push_back(j);
-        }
-      };
-      for (Index i : negativeList_) {
-        mark(i);
-        for (Index j : neighbors[i]) mark(j);
-      }
-      dispatchPhaseCount(K, [&](auto KC) {
-        forEachParticle(policy, Index(dirtyList_.size()), [&](Index t) { repredict(KC, dirtyList_[t]); });
-      });
-      for (Index i : dirtyList_) marked_[i] = 0;
-    } else {
-      // Many: every particle, in parallel; those with no updated neighbour add nothing.
-      dispatchPhaseCount(K, [&](auto KC) { forEachParticle(policy, n, [&](Index i) { repredict(KC, i); }); });
-    }
+    dispatchPhaseCount(K, [&](auto KC) {
+      visitSeedsAndNeighbors(policy, neighbors, n, std::span<const Index>(negativeList_.data(), negatives), marked_,
+                             dirtyList_, [&](Index i) { repredict(KC, i); });
+    });
     // The lambdas of this round become the reference of the next.
     forEachParticle(policy, negatives, [&](Index t) {
       const Index i = negativeList_[t];

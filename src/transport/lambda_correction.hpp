@@ -43,6 +43,7 @@ class LambdaCorrection final : public TransportScheme {
 
   // The factors of the last call (1 where no correction was needed).
   std::span<const Real> lambda() const { return lambda_; }
+  std::span<const Real> fluxScale() const override { return lambda_; }
   std::size_t allocatedBytes() const override;
 
  private:

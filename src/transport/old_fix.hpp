@@ -14,6 +14,8 @@ class OldFixCorrection final : public TransportScheme {
   void predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
                TransportReport& report) override;
   bool clampsAboveOne() const override { return true; }
+  void carryMomentum(const ExecutionPolicy& policy, const TransportInputs& in,
+                     const PhaseVelocityCarry& v) const override;
 };
 
 }  // namespace mixsph

@@ -8,8 +8,11 @@
 // x_ij . grad W_ij <= 0, so T_d moves phase k from the richer particle to the poorer one
 // (diffusion smooths); a drift pointing from i to j moves phase k from i to j.
 
+#include <cstdint>
 #include <span>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "core/parallel.hpp"
 #include "core/vec3_array.hpp"
@@ -43,6 +46,21 @@ inline FluxGeometry fluxGeometry(const CubicSplineKernel& kernel, Real twoCdV0, 
   const Real r2 = squaredNorm(x_ij);
   const Real g = kernel.gradFactor(std::sqrt(r2));
   return {x_ij * g, twoCdV0 * (r2 * g) / (r2 + epsH2)};  // x_ij . grad W = r^2 g
+}
+
+// fn(k) for k = 0 .. count-1, N the count if known at compile time, else 0. Known, the calls
+// are written out in a row: GCC leaves even a loop over two phases rolled inside a loop over
+// neighbours, which then is not vectorised (predictParticle's, for K = 3).
+template <class Fn, Index... k>
+inline void forEachPhaseOf(std::integer_sequence<Index, k...>, Fn& fn) {
+  (fn(k), ...);
+}
+template <Index N, class Fn>
+inline void forEachPhase(Index count, Fn&& fn) {
+  if constexpr (N > 0)
+    forEachPhaseOf(std::make_integer_sequence<Index, N>{}, fn);
+  else
+    for (Index k = 0; k < count; ++k) fn(k);
 }
 
 // The fluxes of the last phase are minus the sum of the others' (sum_k alpha_k u_mk = 0 and
@@ -92,6 +110,34 @@ inline bool finishPrediction(const FluxTerms& c, Real dt, const Real (&acc)[Phas
 // storage position. The padding lanes of the last group write up to kLanes - 1 slots further,
 // into the next list's slots (rewritten when that particle's turn comes) or the free entries
 // after the segment: the loop goes by segment (forEachParticleBySegment) and needs no branch.
+// Calls visit(i), in parallel, for every particle whose prediction a change at the `seeds`
+// (increasing indices) can alter: the seeds and their neighbours. Few seeds (the usual case
+// outside splashes): those are listed serially, in order, and only they are visited, `marked`
+// (n entries, all 0, and left so) and `list` serving as scratch. Many: every particle, and
+// visit must then add nothing where no neighbour changed.
+template <class Visit>
+void visitSeedsAndNeighbors(const ExecutionPolicy& policy, const NeighborList& neighbors, Index n,
+                            std::span<const Index> seeds, std::vector<std::uint8_t>& marked, std::vector<Index>& list,
+                            Visit&& visit) {
+  if (seeds.size() * 64 >= std::size_t(n)) {
+    forEachParticle(policy, n, visit);
+    return;
+  }
+  list.clear();
+  auto mark = [&](Index j) {
+    if (!marked[j]) {
+      marked[j] = 1;
+      list.push_back(j);
+    }
+  };
+  for (Index i : seeds) {
+    mark(i);
+    for (Index j : neighbors[i]) mark(j);
+  }
+  forEachParticle(policy, Index(list.size()), [&](Index t) { visit(list[t]); });
+  for (Index i : list) marked[i] = 0;
+}
+
 inline std::size_t pairFluxSlot(const NeighborList& list, Index i) {
   return std::size_t(list.first(i));
 }

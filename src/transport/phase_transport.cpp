@@ -5,6 +5,7 @@
 
 #include "transport/lambda_correction.hpp"
 #include "transport/old_fix.hpp"
+#include "transport/outflow_limiter.hpp"
 
 namespace mixsph {
 
@@ -25,6 +26,8 @@ std::unique_ptr<TransportScheme> makeTransportScheme(const TransportParams& para
   switch (params.correction) {
     case TransportCorrection::Lambda:
       return std::make_unique<LambdaCorrection>(params.maxIterations, params.keepFluxes);
+    case TransportCorrection::Limiter:
+      return std::make_unique<OutflowLimiter>();
     case TransportCorrection::OldFix:
       return std::make_unique<OldFixCorrection>();
     case TransportCorrection::None:
@@ -52,6 +55,16 @@ TransportReport PhaseTransport::transport(const ExecutionPolicy& policy, const T
   scheme_->predict(policy, in, alphaNext, report);
   clampAndNormalize(policy, in.phases, alphaNext, report);
   return report;
+}
+
+void PhaseTransport::carryMomentum(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Vec3> uk,
+                                   std::span<const Vec3> u, Real threshold) {
+  // u_k,i depends on its neighbours' u_k: the carried velocities are gathered apart, then copied.
+  ukNext_.resize(uk.size());
+  scheme_->carryMomentum(policy, in, {uk, u, ukNext_, threshold});
+  const Index K = in.phases;
+  forEachParticle(policy, in.x.size(),
+                  [&](Index i) { std::copy_n(&ukNext_[std::size_t(i) * K], K, &uk[std::size_t(i) * K]); });
 }
 
 void PhaseTransport::clampAndNormalize(const ExecutionPolicy& policy, Index phases, std::span<Real> alpha,

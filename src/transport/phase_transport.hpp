@@ -1,14 +1,16 @@
 #pragma once
 // SPEC section 3 / the paper's Algorithm 2: phase transport by pairwise fluxes, with one of
-// three ways of keeping fractions non-negative, then clamping and normalisation.
+// four ways of keeping fractions non-negative, then clamping and normalisation; optionally
+// the phase velocities carried by the same fluxes (momentum_carry.hpp).
 
 #include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
 
-#include "mixture/solver_params.hpp"
+#include "transport/momentum_carry.hpp"
 #include "transport/phase_fluxes.hpp"
+#include "transport/transport_params.hpp"
 
 namespace mixsph {
 
@@ -16,8 +18,9 @@ namespace mixsph {
 struct TransportReport {
   Real minPredicted[kMaxPhases];  // smallest alpha~_k before clamping
   Index negativeParticles = 0;    // particles with a negative fraction left for the clamp
-  Index iterations = 0;           // lambda updates done (lambda mode)
-  Index correctedParticles = 0;   // particles whose first prediction went negative (lambda mode)
+  Index iterations = 0;           // lambda updates done (lambda mode; limiter: 1 if it limited any)
+  Index correctedParticles = 0;   // lambda mode: particles whose first prediction went negative;
+                                  // limiter: particles whose outflows were limited (lambda_i < 1)
 };
 
 // A way of predicting alpha^{n+1} from alpha^n and the fluxes (before clamping).
@@ -29,6 +32,15 @@ class TransportScheme {
                        TransportReport& report) = 0;
   // Whether fractions above 1 are clamped too before normalising (the old fix does).
   virtual bool clampsAboveOne() const { return false; }
+  // The factors lambda_i of the last prediction, whose pairs' fluxes were scaled by
+  // min(lambda_i, lambda_j); empty if unscaled.
+  virtual std::span<const Real> fluxScale() const { return {}; }
+  // carry_momentum: the phase velocities carried by the final fluxes of the last prediction
+  // (momentum_carry.hpp). The default is for fluxes scaled by fluxScale().
+  virtual void carryMomentum(const ExecutionPolicy& policy, const TransportInputs& in,
+                             const PhaseVelocityCarry& v) const {
+    carryScaledMomentum(policy, in, fluxScale(), v);
+  }
   // Bytes the scheme keeps between steps.
   virtual std::size_t allocatedBytes() const { return 0; }
 };
@@ -49,7 +61,14 @@ class PhaseTransport {
 
   // Writes alpha^{n+1} (K per particle) into alphaNext.
   TransportReport transport(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext);
-  std::size_t allocatedBytes() const { return scheme_->allocatedBytes() + partials_.capacity() * sizeof(Partial); }
+  // carry_momentum, after transport() with the same inputs: the phase velocities uk (K per
+  // particle) carried by its fluxes, in place; u the mixture velocity, taken by a phase whose
+  // fraction ends below `threshold`.
+  void carryMomentum(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Vec3> uk,
+                     std::span<const Vec3> u, Real threshold);
+  std::size_t allocatedBytes() const {
+    return scheme_->allocatedBytes() + partials_.capacity() * sizeof(Partial) + ukNext_.capacity() * sizeof(Vec3);
+  }
 
  private:
   struct Partial {
@@ -60,6 +79,7 @@ class PhaseTransport {
 
   std::unique_ptr<TransportScheme> scheme_;
   std::vector<Partial> partials_;
+  std::vector<Vec3> ukNext_;  // the carried velocities, before they replace u_k
 };
 
 }  // namespace mixsph

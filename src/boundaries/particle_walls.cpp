@@ -1,0 +1,120 @@
+#include "boundaries/particle_walls.hpp"
+
+#include <algorithm>
+#include <type_traits>
+
+#include "neighbors/neighbor_lanes.hpp"
+
+namespace mixsph {
+
+void ParticleWalls::prepare(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
+                            Real spacing) {
+  particles_.prepare(policy, grid, kernel, spacing);
+}
+
+void ParticleWalls::findNeighbors(const ExecutionPolicy& policy, const UniformGrid& grid,
+                                  const CubicSplineKernel& kernel, ConstVec3ArrayView x,
+                                  std::span<const Index> fluidCellStart) {
+  neighbors_.buildSorted(policy, grid, kernel.supportRadius(), x, fluidCellStart, particles_.positions(),
+                         particles_.cellStart(), /*excludeSelf=*/false, particles_.cellsNearWalls());
+}
+
+void ParticleWalls::addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, ConstVec3ArrayView x,
+                               std::span<Real> ratio) const {
+  const CubicSplineKernel kernel = kernelRef;  // a local copy stays in registers
+  const ConstVec3ArrayView xb = particles_.positions();
+  const auto Vb = particles_.volumes();
+  forEachParticle(policy, x.size(), [&](Index i) {
+    if (neighbors_[i].empty()) return;
+    const Vec3 xi = x[i];
+    Real sum[kLanes] = {};
+    forEachNeighborLane(neighbors_, i, [&](int t, Index b, Real w) {
+      const Real dx = xi.x - xb.x[b], dy = xi.y - xb.y[b], dz = xi.z - xb.z[b];
+      sum[t] += w * Vb[b] * kernel.W(std::sqrt(dx * dx + dy * dy + dz * dz));
+    });
+    ratio[i] += laneSum(sum);
+  });
+}
+
+void ParticleWalls::addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
+                              std::span<Vec3> f) const {
+  // The variants chosen outside the loops, which a branch would keep from being vectorised.
+  const bool moving = !particles_.velocities().empty(), friction = in.wallFriction > 0;
+  auto with = [&](auto extrapolated) {
+    constexpr bool e = decltype(extrapolated)::value;
+    if (moving)
+      friction ? addForcesWith<e, true, true>(policy, kernel, in, f) : addForcesWith<e, true, false>(policy, kernel, in, f);
+    else
+      friction ? addForcesWith<e, false, true>(policy, kernel, in, f)
+               : addForcesWith<e, false, false>(policy, kernel, in, f);
+  };
+  if (pressure_ == WallPressure::Extrapolated)
+    with(std::true_type{});
+  else
+    with(std::false_type{});
+}
+
+template <bool Extrapolated, bool Moving, bool Friction>
+void ParticleWalls::addForcesWith(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef,
+                                  const ForceInputs& in, std::span<Vec3> f) const {
+  const CubicSplineKernel kernel = kernelRef;
+  const ConstVec3ArrayView xb = particles_.positions();
+  const auto vb = particles_.velocities();
+  const auto nb = particles_.normals();
+  const auto Vb = particles_.volumes();
+  const Real eta = in.viscosity, etaW = in.wallFriction;
+  forEachParticle(policy, in.x.size(), [&](Index i) {
+    if (neighbors_[i].empty()) return;
+    const Vec3 xi = in.x[i], ui = in.u[i];
+    const Real pi = in.p[i], rhoi = in.rho[i], rhoMi = in.rhoM[i];
+    // The pressure and the point it is carried to the samples from (see the header).
+    Real pBase = pi;
+    Vec3 xBase = xi;
+    if constexpr (Extrapolated) {
+      Real sw[kLanes] = {}, sp[kLanes] = {}, sx[kLanes] = {}, sy[kLanes] = {}, sz[kLanes] = {};
+      forEachNeighborLane(*in.fluidNeighbors, i, [&](int t, Index j, Real w) {
+        const Real dx = in.x.x[j] - xi.x, dy = in.x.y[j] - xi.y, dz = in.x.z[j] - xi.z;
+        const Real Wij = w * kernel.W(std::sqrt(dx * dx + dy * dy + dz * dz));
+        sw[t] += Wij;
+        sp[t] += Wij * in.p[j];
+        sx[t] += Wij * dx;
+        sy[t] += Wij * dy;
+        sz[t] += Wij * dz;
+      });
+      const Real W0 = kernel.W0(), sumW = W0 + laneSum(sw);
+      pBase = (W0 * pi + laneSum(sp)) / sumW;
+      xBase = xi + laneSum(sx, sy, sz) / sumW;
+    }
+    Real fx[kLanes] = {}, fy[kLanes] = {}, fz[kLanes] = {};
+    forEachNeighborLane(neighbors_, i, [&](int t, Index b, Real w) {
+      const Vec3 x_ib = xi - xb[b];
+      const Real r2 = squaredNorm(x_ib);
+      const Real g = kernel.gradFactor(std::sqrt(r2));
+      // Eq. 13 against the sample, per unit volume of i: - V_b (p_i + p_b) grad W_ib, with p_b
+      // carried from the base along the hydrostatic gradient (static walls: a_b = 0).
+      const Real pb = std::max(Real(0), pBase + rhoi * dot(in.gravity, xb[b] - xBase));
+      Real s = -Vb[b] * (pi + pb);
+      // Eq. 14 against the sample with rho_j = rho_i and m_j = rho_m,i V_b, times rho_i for
+      // "per unit volume": free slip (eta, normal relative velocity) and friction (eta_w).
+      Vec3 u_ib = ui;
+      if constexpr (Moving) u_ib -= vb[b];
+      const Vec3 n{nb.x[b], nb.y[b], nb.z[b]};
+      Real damping = eta * std::min(dot(u_ib, n) * dot(n, x_ib), Real(0));  // normal approach
+      if constexpr (Friction) damping += etaW * std::min(dot(u_ib, x_ib), Real(0));
+      s += rhoMi * Vb[b] * damping / (r2 + in.epsH2);
+      s *= w * g;
+      fx[t] += s * x_ib.x;
+      fy[t] += s * x_ib.y;
+      fz[t] += s * x_ib.z;
+    });
+    f[i] += laneSum(fx, fy, fz);
+  });
+}
+
+std::size_t ParticleWalls::allocatedBytes() const {
+  return neighbors_.allocatedBytes() + particles_.size() * (4 * sizeof(Real) + sizeof(Vec3)) +
+         particles_.velocities().size() * sizeof(Vec3) + particles_.cellsNearWalls().size() +
+         particles_.cellStart().size() * sizeof(Index);
+}
+
+}  // namespace mixsph

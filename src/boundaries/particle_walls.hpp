@@ -1,0 +1,67 @@
+#pragma once
+// Walls sampled with boundary particles (SPEC section 4). A wall sample b stands in for the
+// fluid missing beyond the wall, with its volume V_b:
+//   density:   rho_i += rho_m,i sum_b V_b W_ib
+//   pressure:  F^p_i / V_i += - sum_b V_b (p_i + p_b) grad W_ib    (Eq. 13 with the wall's p_b)
+//   viscosity: Eq. 14 against the wall, with the wall's "mass" rho_m,i V_b and density rho_i:
+//              the fluid's own eta on the normal part of the relative velocity (free slip:
+//              the wall damps impacts but not sliding), plus, if asked for, a friction eta_w
+//              on the whole relative velocity (no slip).
+//
+// What p_b is (WallPressure):
+//  - Extrapolated (the default): the fluid's pressure around i, p~_i = sum_j p_j W_ij /
+//    sum_j W_ij at the centre x~_i = sum_j x_j W_ij / sum_j W_ij (j over fluid neighbours and i
+//    itself), carried to the sample with the wall's momentum balance dp/dx = rho (g - a_wall):
+//    p_b = max(0, p~_i + rho_i (g - a_b) . (x_b - x~_i)). This is the wall condition of Adami,
+//    Hu & Adams (2012), evaluated around the fluid particle rather than around the sample, as
+//    Band et al. (2018) do for their MLS pressure boundaries (here at zeroth order plus the
+//    hydrostatic term). A particle's own pressure enters its wall force with the weight of its
+//    own kernel value (about a third) instead of twice: in a tank at rest the mirrored wall
+//    feeds energy into the particles at edges and corners at any time step
+//    (docs/validation.md, walls), the extrapolated one does not.
+//  - Mirrored: the particle's own pressure with the hydrostatic increment, p_b = max(0, p_i +
+//    rho_i g . (x_b - x_i)) (Akinci et al. 2012's mirroring; mixsph's first wall model), for
+//    comparison.
+//
+// Boundary particles carry no phases: there is no phase flux to a wall.
+
+#include "boundaries/boundary_model.hpp"
+#include "boundaries/boundary_particles.hpp"
+#include "neighbors/neighbor_list.hpp"
+
+namespace mixsph {
+
+enum class WallPressure { Extrapolated, Mirrored };
+
+class ParticleWalls final : public BoundaryModel {
+ public:
+  explicit ParticleWalls(BoundaryParticles particles, WallPressure pressure = WallPressure::Extrapolated)
+      : particles_(std::move(particles)), pressure_(pressure) {}
+
+  void prepare(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
+               Real spacing) override;
+  void findNeighbors(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
+                     ConstVec3ArrayView x, std::span<const Index> fluidCellStart) override;
+  void addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, ConstVec3ArrayView x,
+                  std::span<Real> ratio) const override;
+  void addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
+                 std::span<Vec3> f) const override;
+
+  Index particleCount() const override { return particles_.size(); }
+  ConstVec3ArrayView particlePositions() const override { return particles_.positions(); }
+  std::size_t allocatedBytes() const override;
+  const BoundaryParticles& particles() const { return particles_; }
+  const NeighborList& neighbors() const { return neighbors_; }
+  WallPressure pressure() const { return pressure_; }
+
+ private:
+  template <bool Extrapolated, bool Moving, bool Friction>
+  void addForcesWith(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
+                     std::span<Vec3> f) const;
+
+  BoundaryParticles particles_;
+  WallPressure pressure_;
+  NeighborList neighbors_;  // fluid particle -> boundary particles within h
+};
+
+}  // namespace mixsph

@@ -1,0 +1,147 @@
+#include "transport/outflow_limiter.hpp"
+
+#include <algorithm>
+
+namespace mixsph {
+
+namespace {
+
+// Eq. 20 unscaled for particle i, written to `out`, and its factor lambda_i from the outflows
+// O_k,i of the same pairs' fluxes (the last phase's flux into i is minus the others' sum).
+// The outflow is summed as O = (sum_j |T_ij| - sum_j T_ij) / 2: |T| costs a pair one operation
+// where max(0, -T) costs three, and with two phases one sum of |T| serves both (T_1 = -T_0).
+// Where no flux leaves, |T| and T are the same bits, so O is exactly 0 and an empty phase that
+// only receives keeps lambda = 1; otherwise O is off by the round-off of sum_j |T_ij|, as the
+// prediction itself is.
+template <Index KC>
+Real predictWithOutflows(const TransportInputs& in, const CubicSplineKernel& kernel, Index i, Real* out) {
+  const Index K = phaseCount<KC>(in.phases), D = K - 1;
+  const Real twoCdV0 = Real(2) * in.diffusion * in.V0, epsH2 = in.epsH2;
+  const Vec3 xi = in.x[i];
+  const FluxTerms terms{K, D, in.V0, in.alpha.data(), in.drift.data()};
+  constexpr bool kTwo = KC == 2;
+  // Per lane: sum T and sum |T| of phases 0..K-2, and of the last phase's flux (unless K = 2).
+  Real acc[KC ? KC : kMaxPhases][kLanes] = {};
+  Real mag[KC ? KC : kMaxPhases][kLanes] = {};
+  forEachNeighborLane(*in.neighbors, i, [&](int t, Index j, Real w) {
+    const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
+    // w is 0 or 1, so w T is exact and w |T| = |w T|.
+    Real rest = 0;
+    forEachPhase<KC ? KC - 1 : 0>(D, [&](Index k) {
+      const Real T = pairFlux(terms, geo, i, j, k);
+      acc[k][t] += w * T;
+      mag[k][t] += w * std::abs(T);
+      rest -= T;
+    });
+    if constexpr (!kTwo) {
+      acc[D][t] += w * rest;
+      mag[D][t] += w * std::abs(rest);
+    }
+  });
+  const Real* a = &in.alpha[std::size_t(i) * K];
+  Real net[KC ? KC : kMaxPhases], total[KC ? KC : kMaxPhases];
+  for (Index k = 0; k < D; ++k) {
+    net[k] = laneSum(acc[k]);
+    total[k] = laneSum(mag[k]);
+  }
+  net[D] = kTwo ? -net[0] : laneSum(acc[D]);
+  total[D] = kTwo ? total[0] : laneSum(mag[D]);
+  // alpha~ = alpha^n + dt sum_j T_ij; the last phase from minus the others' total, as in
+  // finishPrediction.
+  Real last = 0;
+  for (Index k = 0; k < D; ++k) {
+    out[k] = a[k] + in.dt * net[k];
+    last -= net[k];
+  }
+  out[D] = a[D] + in.dt * last;
+  // A phase that would lose more than it holds sets the factor; drain > a >= 0 keeps the
+  // division finite.
+  Real lambda = 1;
+  for (Index k = 0; k < K; ++k) {
+    const Real drain = in.dt * (Real(0.5) * (total[k] - net[k]));
+    if (drain > a[k]) lambda = std::min(lambda, std::max(Real(0), a[k]) / drain);
+  }
+  return lambda;
+}
+
+// Particle i's prediction with the pairs' factors lambda_ij = min(lambda_i, lambda_j), `pred`
+// holding its unscaled one. A limited particle (lambda_i < 1) is predicted again from alpha^n,
+// every pair scaled; otherwise lambda_ij = lambda_j, and only the groups of neighbours holding
+// a limited one add their change dt sum_j (lambda_j - 1) T_ij.
+template <Index KC>
+void limitPrediction(const TransportInputs& in, const CubicSplineKernel& kernel, Index i, const Real* lambda,
+                     Real* pred) {
+  const Index K = phaseCount<KC>(in.phases), D = K - 1;
+  const Real twoCdV0 = Real(2) * in.diffusion * in.V0, epsH2 = in.epsH2;
+  const FluxTerms terms{K, D, in.V0, in.alpha.data(), in.drift.data()};
+  const Vec3 xi = in.x[i];
+  const Real li = lambda[i];
+  const bool limited = li < Real(1);
+  if (limited)
+    for (Index k = 0; k < K; ++k) pred[k] = in.alpha[std::size_t(i) * K + k];
+  Real acc[KC ? KC - 1 : kMaxPhases][kLanes] = {};
+  // The pair's factor, or its change; the padding lanes (t >= m) add nothing.
+  auto add = [&](const Index* js, int m, auto&& factor) {
+    for (int t = 0; t < kLanes; ++t) {
+      const Index j = js[t];
+      const Real w = (t < m ? Real(1) : Real(0)) * factor(lambda[j]);
+      const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
+      forEachPhase<KC ? KC - 1 : 0>(D, [&](Index k) { acc[k][t] += w * pairFlux(terms, geo, i, j, k); });
+    }
+  };
+  if (limited) {
+    forEachNeighborGroup(*in.neighbors, i, [&](const Index* js, int m, Index) {
+      add(js, m, [li](Real lj) { return std::min(li, lj); });
+    });
+  } else {
+    forEachNeighborGroup(*in.neighbors, i, [&](const Index* js, int m, Index) {
+      unsigned any = 0;
+      for (int t = 0; t < kLanes; ++t) any |= unsigned(lambda[js[t]] < Real(1));
+      if (any) add(js, m, [](Real lj) { return lj - Real(1); });
+    });
+  }
+  finishPrediction(terms, in.dt, acc, pred);
+}
+
+}  // namespace
+
+std::size_t OutflowLimiter::allocatedBytes() const {
+  return lambda_.capacity() * sizeof(Real) + (limited_.capacity() + dirtyList_.capacity()) * sizeof(Index) +
+         marked_.capacity();
+}
+
+void OutflowLimiter::predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
+                             TransportReport& report) {
+  const Index K = in.phases;
+  const Index n = in.x.size();
+  const CubicSplineKernel kernel = *in.kernel;
+  const NeighborList& neighbors = *in.neighbors;
+  lambda_.resize(n);
+  if (marked_.size() != n) marked_.assign(n, 0);  // cleared after every use
+
+  // First pass: every pair's fluxes, the unscaled prediction and lambda_i.
+  Real* lambda = lambda_.data();
+  dispatchPhaseCount(K, [&](auto KC) {
+    forEachParticle(policy, n, [&](Index i) {
+      lambda[i] = predictWithOutflows<KC>(in, kernel, i, &alphaNext[std::size_t(i) * K]);
+    });
+  });
+  // The limited particles, in increasing order (the same for any thread count).
+  limited_.clear();
+  for (Index i = 0; i < n; ++i)
+    if (lambda[i] < Real(1)) limited_.push_back(i);
+  report.correctedParticles = Index(limited_.size());
+  report.iterations = limited_.empty() ? 0 : 1;
+  if (limited_.empty()) return;
+
+  // Second pass, over the limited particles and their neighbours: the others keep the unscaled
+  // prediction, which no factor touches.
+  auto limit = [&](auto KC, Index i) {
+    limitPrediction<decltype(KC)::value>(in, kernel, i, lambda, &alphaNext[std::size_t(i) * K]);
+  };
+  dispatchPhaseCount(K, [&](auto KC) {
+    visitSeedsAndNeighbors(policy, neighbors, n, limited_, marked_, dirtyList_, [&](Index i) { limit(KC, i); });
+  });
+}
+
+}  // namespace mixsph

@@ -1,0 +1,76 @@
+// Walls (SPEC section 4): impacts at edges and corners push no harder than at a flat wall,
+// walls are frictionless unless friction is asked for, and no particle passes a wall at the
+// paper's time step. (The tank at rest is in test_physics.cpp.)
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "experiments/walls.hpp"
+
+using namespace mixsph;
+
+// A frictionless wall beside the block is a mirror: the block against one side wall hits the
+// front wall as a block twice as wide in the middle would, and against two side walls (a
+// corner) as one four times as large. So each impact is compared with its mirror image. The
+// water hammer rho c U = 88.5 kPa is the scale. Measured: edge 89.8 against 85.6 kPa (1.05),
+// corner 110 against 92.5 kPa (1.19); each particle's pressure mirrored (the first walls),
+// frictionless too, gives 1.09 and 1.30. (With their default friction the side walls slowed
+// the block before the impact, which no mirror would.)
+TEST(Walls, ImpactsAtEdgesAndCornersPushNoHarderThanAtAFlatWall) {
+  const Impact flat2 = measureImpact(ImpactCase::EdgeMirror, {});
+  const Impact edge = measureImpact(ImpactCase::Edge, {});
+  const Impact flat4 = measureImpact(ImpactCase::CornerMirror, {});
+  const Impact corner = measureImpact(ImpactCase::Corner, {});
+  RecordProperty("edge_over_flat", std::to_string(edge.pressure / flat2.pressure));
+  RecordProperty("corner_over_flat", std::to_string(corner.pressure / flat4.pressure));
+  EXPECT_NEAR(flat2.pressure, 1000 * 88.5, 0.15 * 1000 * 88.5);  // the water hammer
+  EXPECT_LT(edge.pressure, 1.1 * flat2.pressure);
+  EXPECT_LT(corner.pressure, 1.25 * flat4.pressure);
+  // No particle reaches the first layer of boundary particles (s/2 beyond the wall faces),
+  // and none is lost.
+  for (const Impact& i : {flat2, edge, flat4, corner}) {
+    EXPECT_LT(i.outside, 0.005);
+    EXPECT_FALSE(i.lostParticles);
+  }
+}
+
+// Frictionless by default: a block sliding along the floor of a long tank (gravity pressing it
+// down, nothing ahead of it for the test's time) keeps its momentum along the floor; only the
+// fluid's own viscosity acts inside it, which conserves momentum. Friction, asked for, brakes it.
+TEST(Walls, AreFrictionlessUnlessFrictionIsAskedFor) {
+  const double frictionless = measureSlide({}), friction = measureSlide({"model.wall_viscosity=0.02"});
+  RecordProperty("frictionless", std::to_string(frictionless));
+  RecordProperty("friction", std::to_string(friction));
+  EXPECT_NEAR(frictionless, 1.0, 0.01);
+  EXPECT_LT(friction, frictionless - 0.05);
+}
+
+// The dam break of the transport scene (reduced): the surge front with the default walls runs
+// within 3 % of the front with frictionless walls (wall_viscosity 0), while the first walls'
+// friction (0.02) held it 9 % back at 0.3 s. No particle leaves the tank.
+TEST(Walls, DefaultWallsDoNotBrakeADamBreakFront) {
+  const std::string scenes = std::string(MIXSPH_SOURCE_DIR) + "/scenes";
+  const double defaults = measureDamBreakFront(scenes, 0.3, {});
+  const double frictionless = measureDamBreakFront(scenes, 0.3, {"model.wall_viscosity=0"});
+  const double friction = measureDamBreakFront(scenes, 0.3, {"model.wall_viscosity=0.02"});
+  RecordProperty("front_default_m", std::to_string(defaults));
+  RecordProperty("front_friction_m", std::to_string(friction));
+  EXPECT_NEAR(defaults, frictionless, 0.03 * frictionless);
+  EXPECT_LT(friction, 0.97 * frictionless);  // the measure sees friction
+}
+
+// The tank of the issue that set the walls' contract: 0.2 x 0.15 x 0.2 m filled from wall to
+// wall at s = 0.01 m, every default (c_CFL 0.9): over [0.5, 1] s no particle is faster than
+// 0.05 m/s and no pressure exceeds 2 rho g H. The first walls reached 0.48 m/s and 13 rho g H.
+TEST(Walls, ATankFilledFromWallToWallStaysAtRest) {
+  const RestTank r = measureRestTank({}, 1.0);
+  RecordProperty("max_speed", std::to_string(r.maxSpeed));
+  RecordProperty("max_pressure_rhogh", std::to_string(r.maxPressure));
+  EXPECT_LT(r.maxSpeed, 0.05);
+  EXPECT_LT(r.maxPressure, 2.0);
+  EXPECT_LT(r.maxEdgePressure, 2.0);
+  // A closed tank can only lose energy (the first walls fed it 9.5e-3 J/kg).
+  EXPECT_LT(r.energyGrowth, 1e-5);
+}
+
