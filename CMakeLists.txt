@@ -100,7 +100,7 @@ target_link_libraries(mixsph_mixture PUBLIC mixsph_transport mixsph_boundaries m
 
 add_library(mixsph_scene STATIC src/scene/schema.cpp src/scene/scene_schema.cpp src/scene/scene_loader.cpp
                                 src/scene/scene_builder.cpp src/scene/initial_fluid.cpp)
-target_link_libraries(mixsph_scene PUBLIC mixsph_mixture nlohmann_json::nlohmann_json)
+target_link_libraries(mixsph_scene PUBLIC mixsph_mixture mixsph_geometry nlohmann_json::nlohmann_json)
 
 add_library(mixsph_io STATIC src/io/gnuplot.cpp src/io/id_order.cpp src/io/ply_writer.cpp src/io/scene_bench.cpp src/io/stats_writer.cpp src/io/run_output.cpp src/io/simulation.cpp
                              src/io/atomic_file.cpp src/io/energy_watch.cpp)

@@ -84,7 +84,11 @@ TEST(Scene, ErrorsNameTheJsonPath) {
   EXPECT_EQ(errorWith("fluid[0].max=[0.05,0.05,0.5]"),
             "s.json: fluid[0]: the region [0, 0, 0] to [0.05, 0.05, 0.5] lies outside the domain [0, 0, 0] to "
             "[0.1, 0.1, 0.1]");
-  EXPECT_EQ(errorWith("fluid[0].type=\"sphere\""), "s.json: fluid[0].type: unknown type \"sphere\"; valid: `box`");
+  EXPECT_EQ(errorWith("fluid[0].type=\"torus\""),
+            "s.json: fluid[0].type: unknown type \"torus\"; valid: `box` | `sphere` | `cylinder` | `revolution` | `mesh`");
+  EXPECT_EQ(errorWith("fluid[0].type=\"sphere\""),
+            "s.json: fluid[0].min: unknown field; valid here: center, radius, scale, rotate, translate, fractions, "
+            "velocity");
   EXPECT_EQ(errorWith("walls[0].open=[\"top\"]"),
             "s.json: walls[0].open[0]: unknown face \"top\"; valid: -x, +x, -y, +y, -z, +z");
   EXPECT_EQ(errorWith("time.cfl=0.5"), "");

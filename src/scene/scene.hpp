@@ -23,20 +23,53 @@ struct TimeSpec {
   double frameRate = 25.0;     // frames per simulated second
 };
 
-// A region filled with fluid particles on a lattice of the particle spacing.
-struct FluidBlockSpec {
+// A point of a solid of revolution's profile: radius and height along its axis (m).
+struct ProfileSpec {
+  double r = 0, h = 0;
+};
+
+struct RotationSpec {
+  Vec3d axis{0, 1, 0};
+  double degrees = 0;
+};
+
+// A shape other than a box (docs/scene-reference.md): `sphere`, `cylinder`, `revolution` or
+// `mesh`, in its own frame, then scaled, rotated about the origin and translated.
+struct ShapeSpec {
+  Vec3d center;                      // sphere
+  double radius = 0;                 // sphere, cylinder (m)
+  Vec3d base, axis{0, 1, 0};         // cylinder: the centre of one end and the axis; revolution: the axis
+  double height = 0;                 // cylinder (m)
+  std::vector<ProfileSpec> profile;  // revolution: (radius, height) points
+  double thickness = 0;              // revolution: wall thickness (m); 0: the solid the profile encloses
+  Vec3d origin;                      // revolution: where height 0 lies on the axis
+  std::string file;                  // mesh: an OBJ file, relative to the scene file
+  Vec3d scale{1, 1, 1};
+  RotationSpec rotate;
+  Vec3d translate;
+};
+
+// A region filled with fluid particles on a lattice of the particle spacing: a box, or a shape.
+struct FluidBlockSpec : ShapeSpec {
   std::string type = "box";
   Vec3d min, max;                 // box corners (m)
   std::vector<double> fractions;  // alpha_k, one per phase, summing to 1
   Vec3d velocity;                 // initial velocity of every phase (m/s)
 };
 
-// A wall sampled with boundary particles.
-struct WallSpec {
+// Which side of a shaped wall the fluid is on.
+enum class WallSide {
+  Inside,   // the shape is the fluid's cavity: a container (the wall is a shell around it)
+  Outside,  // the shape is solid: an obstacle, or a vessel's wall (a revolution with a thickness)
+};
+
+// A wall sampled with boundary particles: a box tank or solid box, or a shape.
+struct WallSpec : ShapeSpec {
   std::string type = "tank";
   Vec3d min, max;                       // box corners (m): the fluid side of a container
   std::vector<std::string> open{"+y"};  // container faces left open (tank only)
   int layers = 2;                       // boundary particle layers (a second layer stops splashes)
+  WallSide side = WallSide::Inside;     // shapes only
 };
 
 // How the fluid starts (docs/scene-reference.md, `initial`).

@@ -1,8 +1,16 @@
 #include "scene/scene_builder.hpp"
 
+#include <memory>
+
 #include "boundaries/particle_walls.hpp"
 #include "boundaries/wall_sampling.hpp"
 #include "core/error.hpp"
+#include "geometry/lattice_fill.hpp"
+#include "geometry/primitives.hpp"
+#include "geometry/revolution_shape.hpp"
+#include "geometry/shell_sampling.hpp"
+#include "geometry/transformed_shape.hpp"
+#include "geometry/triangle_mesh.hpp"
 #include "neighbors/cell_sort.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "scene/initial_fluid.hpp"
@@ -25,10 +33,33 @@ std::vector<BoxFace> parseFaces(const std::vector<std::string>& names) {
   return faces;
 }
 
-// Fluid particles closer than s/2 to a wall particle would start inside the wall.
-void checkClearOfWalls(const SampledScene& s, const Scene& scene, const std::vector<Index>& blockOf,
-                       const std::string& where) {
-  if (s.walls.x.empty() || s.fluid.x.empty()) return;
+// A shape of the scene, placed by its scale, rotation and translation. Throws InputError naming
+// `path` for what the shape's own checks refuse (a bad profile, an open mesh, a zero axis).
+std::unique_ptr<Shape> makeShape(const ShapeSpec& spec, const std::string& type, const std::string& path) {
+  try {
+    const Transform place = Transform::fromParts(spec.scale, spec.rotate.axis, spec.rotate.degrees, spec.translate);
+    if (type == "mesh") return std::make_unique<TriangleMesh>(TriangleMesh::loadObj(spec.file).transformed(place));
+    std::unique_ptr<Shape> local;
+    if (type == "sphere") local = std::make_unique<SphereShape>(spec.center, spec.radius);
+    if (type == "cylinder") local = std::make_unique<CylinderShape>(spec.base, spec.axis, spec.radius, spec.height);
+    if (type == "revolution") {
+      std::vector<ProfilePoint> profile;
+      for (const ProfileSpec& q : spec.profile) profile.push_back({q.r, q.h});
+      local = std::make_unique<RevolutionShape>(std::move(profile), spec.thickness, spec.origin, spec.axis);
+    }
+    return std::make_unique<TransformedShape>(std::move(local), place);
+  } catch (const InputError& e) {
+    throw InputError(path, e.what());
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path, e.what());
+  }
+}
+
+// Which fluid particles lie closer than `radius` to a wall particle.
+std::vector<Index> particlesNearWalls(const std::vector<Vec3>& fluidX, const SampledScene& s, const Scene& scene,
+                                      double radius, std::vector<Index>* wallHit = nullptr) {
+  std::vector<Index> near;
+  if (s.walls.x.empty() || fluidX.empty()) return near;
   const double spacing = scene.solver.spacing;
   Vec3d lo = scene.domain.lo, hi = scene.domain.hi;
   for (const Vec3& p : s.walls.x) {
@@ -46,14 +77,26 @@ void checkClearOfWalls(const SampledScene& s, const Scene& scene, const std::vec
     sorted.push_back(s.walls.x[i]);
     wallOf.push_back(s.wallOf[i]);
   }
-  const Vec3Columns fluid(s.fluid.x);
+  const Vec3Columns fluid(fluidX);
   NeighborList close;
-  close.build(policy, grid, Real(0.5 * spacing), fluid.view(), sorted.view(), sort.cellStart(), false);
+  close.build(policy, grid, Real(radius), fluid.view(), sorted.view(), sort.cellStart(), false);
   for (Index i = 0; i < close.size(); ++i)
-    if (!close[i].empty())
-      throw InputError(where + ": " + schema::elementPath("fluid", blockOf[i]),
-                       "fluid starts inside " + schema::elementPath("walls", wallOf[*close[i].begin()]) +
-                           " (closer than half a particle spacing to its boundary particles)");
+    if (!close[i].empty()) {
+      near.push_back(i);
+      if (wallHit) wallHit->push_back(wallOf[*close[i].begin()]);
+    }
+  return near;
+}
+
+// Fluid particles closer than s/2 to a wall particle would start inside the wall.
+void checkClearOfWalls(const SampledScene& s, const Scene& scene, const std::vector<Index>& blockOf,
+                       const std::string& where) {
+  std::vector<Index> wallOf;
+  const std::vector<Index> near = particlesNearWalls(s.fluid.x, s, scene, 0.5 * scene.solver.spacing, &wallOf);
+  if (!near.empty())
+    throw InputError(where + ": " + schema::elementPath("fluid", blockOf[near[0]]),
+                     "fluid starts inside " + schema::elementPath("walls", wallOf[0]) +
+                         " (closer than half a particle spacing to its boundary particles)");
 }
 
 }  // namespace
@@ -62,18 +105,63 @@ SampledScene sampleScene(const Scene& scene, const std::string& where) {
   SampledScene s;
   const double spacing = scene.solver.spacing;
   const Index K = Index(scene.phases.size());
+  // The lattice shapes are filled on and shaped walls are seeded from: half a spacing in from
+  // the domain's lower corner.
+  const Lattice lattice{scene.domain.lo + Vec3d(0.5, 0.5, 0.5) * spacing, spacing};
+  for (std::size_t w = 0; w < scene.walls.size(); ++w) {
+    const WallSpec& wall = scene.walls[w];
+    WallSamples samples;
+    if (wall.type == "tank") {
+      samples = sampleContainer(wall.min, wall.max, spacing, wall.layers, parseFaces(wall.open));
+    } else if (wall.type == "solid_box") {
+      samples = sampleSolidBox(wall.min, wall.max, spacing, wall.layers);
+    } else {
+      const std::string path = where + ": " + schema::elementPath("walls", w);
+      const std::unique_ptr<Shape> shape = makeShape(wall, wall.type, path);
+      ShellOptions options;
+      options.layers = wall.layers;
+      ShellSamples shell = sampleShell(*shape, lattice,
+                                       wall.side == WallSide::Inside ? FluidSide::Inside : FluidSide::Outside, options);
+      if (shell.x.empty()) throw InputError(path, "the wall holds no boundary particle");
+      samples.x = std::move(shell.x);
+      samples.normal = std::move(shell.normal);
+      samples.volume = std::move(shell.volume);
+    }
+    s.walls.append(samples);
+    s.wallOf.insert(s.wallOf.end(), samples.x.size(), Index(w));
+  }
   std::vector<Index> blockOf;
   const CubicSplineKernel kernel(Real(scene.solver.supportRadius()));
   std::vector<LatticeResponse> lattices;  // per particle, of its block's lattice
   for (std::size_t b = 0; b < scene.fluid.size(); ++b) {
     const FluidBlockSpec& block = scene.fluid[b];
-    const BoxContact contact =
-        scene.initial.fitToWalls ? wallContacts(block.min, block.max, scene.walls, spacing) : BoxContact{};
-    const FluidLattice lattice = sampleFluidBox(block.min, block.max, spacing, contact);
-    const auto& points = lattice.points;
-    if (points.empty())
-      throw InputError(where + ": " + schema::elementPath("fluid", b),
-                       "the box is thinner than the particle spacing and holds no particle");
+    const std::string path = where + ": " + schema::elementPath("fluid", b);
+    std::vector<Vec3> points;
+    Vec3d step(spacing, spacing, spacing);
+    if (block.type == "box") {
+      const BoxContact contact =
+          scene.initial.fitToWalls ? wallContacts(block.min, block.max, scene.walls, spacing) : BoxContact{};
+      FluidLattice boxLattice = sampleFluidBox(block.min, block.max, spacing, contact);
+      points = std::move(boxLattice.points);
+      step = boxLattice.step;
+      if (points.empty()) throw InputError(path, "the box is thinner than the particle spacing and holds no particle");
+    } else {
+      // The lattice points inside the shape and the domain, but for those closer than 0.9 s to
+      // a wall particle (a flat wall's first layer lies s from the fluid's).
+      const std::unique_ptr<Shape> shape = makeShape(block, block.type, path);
+      const std::vector<Vec3> inside = fillLattice(*shape, lattice, Aabb{scene.domain.lo, scene.domain.hi});
+      const std::vector<Index> near = particlesNearWalls(inside, s, scene, 0.9 * spacing);
+      std::size_t next = 0;
+      for (Index i = 0; i < inside.size(); ++i) {
+        if (next < near.size() && near[next] == i) {
+          ++next;
+          continue;
+        }
+        points.push_back(inside[i]);
+      }
+      if (points.empty())
+        throw InputError(path, "the shape holds no particle inside the domain and clear of the walls");
+    }
     for (const Vec3& p : points) {
       s.fluid.x.push_back(p);
       s.fluid.u.push_back(Vec3(block.velocity));
@@ -82,15 +170,7 @@ SampledScene sampleScene(const Scene& scene, const std::string& where) {
     }
     if (scene.initial.hydrostatic)
       lattices.insert(lattices.end(), points.size(),
-                      latticeResponse(kernel, lattice.step, scene.solver.restVolume(), scene.solver.gravity));
-  }
-  for (std::size_t w = 0; w < scene.walls.size(); ++w) {
-    const WallSpec& wall = scene.walls[w];
-    const WallSamples samples = wall.type == "tank"
-                                    ? sampleContainer(wall.min, wall.max, spacing, wall.layers, parseFaces(wall.open))
-                                    : sampleSolidBox(wall.min, wall.max, spacing, wall.layers);
-    s.walls.append(samples);
-    s.wallOf.insert(s.wallOf.end(), samples.x.size(), Index(w));
+                      latticeResponse(kernel, step, scene.solver.restVolume(), scene.solver.gravity));
   }
   if (scene.initial.hydrostatic)
     compressHydrostatically(s.fluid, PhaseTable(scene.phases), scene.solver.resolvedStiffness(), scene.solver.gravity,

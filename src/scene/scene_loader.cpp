@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -81,16 +82,18 @@ void validateRelations(Scene& s) {
   for (std::size_t b = 0; b < s.fluid.size(); ++b) {
     const FluidBlockSpec& f = s.fluid[b];
     const std::string p = schema::elementPath("fluid", b);
-    for (int d = 0; d < 3; ++d) check(f.min[d] < f.max[d], p, "min must be below max on every axis");
     check(f.fractions.size() == K, p + ".fractions",
           "must have one value per phase (" + std::to_string(K) + "), got " + std::to_string(f.fractions.size()));
     double sum = 0;
     for (double a : f.fractions) sum += a;
     check(std::abs(sum - 1.0) <= 1e-6, p + ".fractions", "must sum to 1, got " + schema::dump(Json(sum)));
+    if (f.type != "box") continue;  // shapes: checked as they are built (scene_builder.cpp)
+    for (int d = 0; d < 3; ++d) check(f.min[d] < f.max[d], p, "min must be below max on every axis");
     check(inside(f.min, f.max, s.domain, tol), p,
           "the region " + boxText(f.min, f.max) + " lies outside the domain " + boxText(s.domain.lo, s.domain.hi));
     for (std::size_t o = 0; o < b; ++o) {
       const FluidBlockSpec& g = s.fluid[o];
+      if (g.type != "box") continue;
       bool overlap = true;
       for (int d = 0; d < 3; ++d) overlap = overlap && f.min[d] < g.max[d] - tol && g.min[d] < f.max[d] - tol;
       check(!overlap, p, "overlaps " + schema::elementPath("fluid", o));
@@ -100,6 +103,7 @@ void validateRelations(Scene& s) {
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
     const WallSpec& wall = s.walls[w];
     const std::string p = schema::elementPath("walls", w);
+    if (wall.type != "tank" && wall.type != "solid_box") continue;  // shapes: as they are built
     for (int d = 0; d < 3; ++d) check(wall.min[d] < wall.max[d], p, "min must be below max on every axis");
     for (std::size_t f = 0; f < wall.open.size(); ++f)
       check(faces.count(wall.open[f]) == 1, schema::elementPath(p + ".open", f),
@@ -193,7 +197,16 @@ Scene loadScene(const std::string& file, const std::vector<std::string>& overrid
                                (colon == std::string::npos ? what : what.substr(colon)));
   }
   for (const std::string& o : overrides) applyOverride(doc, o);
-  return readScene(doc, file);
+  Scene scene = readScene(doc, file);
+  // Mesh files are named relative to the scene file.
+  const std::filesystem::path folder = std::filesystem::path(file).parent_path();
+  auto resolve = [&](ShapeSpec& shape) {
+    if (!shape.file.empty() && std::filesystem::path(shape.file).is_relative())
+      shape.file = (folder / shape.file).lexically_normal().string();
+  };
+  for (FluidBlockSpec& f : scene.fluid) resolve(f);
+  for (WallSpec& w : scene.walls) resolve(w);
+  return scene;
 }
 
 Json resolvedScene(const Scene& scene) {

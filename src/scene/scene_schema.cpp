@@ -10,6 +10,48 @@ using schema::TextSpec;
 
 namespace {
 
+// The members of a shape (ShapeSpec) of the given type, for a fluid region or a wall.
+template <class S>
+void addShape(Object<S>& o, const std::string& type) {
+  Object<ProfileSpec> point("a point of a profile");
+  point.number("r", &ProfileSpec::r, {.unit = "m", .doc = "Radius.", .min = 0, .required = true})
+      .number("h", &ProfileSpec::h, {.unit = "m", .doc = "Height along the axis.", .required = true});
+  Object<RotationSpec> rotation("a rotation about the origin");
+  rotation.vector3("axis", &RotationSpec::axis, {.doc = "Axis (any length but zero)."})
+      .number("degrees", &RotationSpec::degrees, {.unit = "deg", .doc = "Angle, right-handed about the axis."});
+  if (type == "sphere") {
+    o.vector3("center", &S::center, {.unit = "m", .doc = "Centre.", .required = true})
+        .number("radius", &S::radius, {.unit = "m", .doc = "Radius.", .min = 0, .minExclusive = true, .required = true});
+  } else if (type == "cylinder") {
+    o.vector3("base", &S::base, {.unit = "m", .doc = "Centre of one end.", .required = true})
+        .vector3("axis", &S::axis, {.doc = "Direction of the axis from `base` (any length but zero)."})
+        .number("radius", &S::radius, {.unit = "m", .doc = "Radius.", .min = 0, .minExclusive = true, .required = true})
+        .number("height", &S::height,
+                {.unit = "m", .doc = "Length along the axis.", .min = 0, .minExclusive = true, .required = true});
+  } else if (type == "revolution") {
+    o.list("profile", static_cast<std::vector<ProfileSpec> S::*>(&S::profile), point,
+           {.doc = "The profile polyline, (radius, height) points revolved about the axis: only its ends may lie on "
+                   "the axis, and it must not cross itself (a wine glass, a funnel: a few points).",
+            .minItems = 2,
+            .required = true})
+        .number("thickness", &S::thickness,
+                {.unit = "m",
+                 .doc = "Wall thickness: the solid is the profile thickened by it, to one side (a glass; give at "
+                        "least `layers` spacings). 0: the solid the profile encloses with the axis.",
+                 .min = 0})
+        .vector3("origin", &S::origin, {.unit = "m", .doc = "The point of the axis at height 0."})
+        .vector3("axis", &S::axis, {.doc = "Direction of the axis (any length but zero)."});
+  } else if (type == "mesh") {
+    o.text("file", &S::file,
+           {.doc = "A closed triangle mesh (OBJ), relative to the scene file; its inside is found by the winding "
+                   "number.",
+            .required = true});
+  }
+  o.vector3("scale", &S::scale, {.doc = "Scale per axis, applied first (no zero)."})
+      .object("rotate", static_cast<RotationSpec S::*>(&S::rotate), rotation, {.doc = "Rotation, after the scale."})
+      .vector3("translate", &S::translate, {.unit = "m", .doc = "Translation, applied last."});
+}
+
 Object<Scene> buildSceneSchema() {
   Object<Phase> phase("a phase of the mixture");
   phase.text("name", &Phase::name, {.doc = "Name used in output columns and attributes.", .required = true})
@@ -147,16 +189,28 @@ Object<Scene> buildSceneSchema() {
                 .doc = "Upper corner. Fluid farther than the support radius outside the domain is removed.",
                 .required = true});
 
+  // What every fluid region has besides its shape.
+  auto addContents = [](Object<FluidBlockSpec>& o) {
+    o.numbers("fractions", &FluidBlockSpec::fractions,
+              {.doc = "Volume fraction of each phase, in the order of `phases`; they sum to 1.",
+               .minItems = 1,
+               .min = 0,
+               .max = 1,
+               .required = true})
+        .vector3("velocity", &FluidBlockSpec::velocity, {.unit = "m/s", .doc = "Initial velocity of every phase."});
+  };
   Object<FluidBlockSpec> box("a box of fluid");
   box.vector3("min", &FluidBlockSpec::min, {.unit = "m", .doc = "Lower corner.", .required = true})
-      .vector3("max", &FluidBlockSpec::max, {.unit = "m", .doc = "Upper corner.", .required = true})
-      .numbers("fractions", &FluidBlockSpec::fractions,
-               {.doc = "Volume fraction of each phase, in the order of `phases`; they sum to 1.",
-                .minItems = 1,
-                .min = 0,
-                .max = 1,
-                .required = true})
-      .vector3("velocity", &FluidBlockSpec::velocity, {.unit = "m/s", .doc = "Initial velocity of every phase."});
+      .vector3("max", &FluidBlockSpec::max, {.unit = "m", .doc = "Upper corner.", .required = true});
+  addContents(box);
+  // Fluid shapes: the lattice points inside, those closer than 0.9 spacings to a wall particle
+  // left out.
+  auto fluidShape = [&](const std::string& type, const std::string& title) {
+    Object<FluidBlockSpec> o(title);
+    addShape(o, type);
+    addContents(o);
+    return o;
+  };
 
   Object<WallSpec> tank("a container: a hollow box holding fluid inside");
   tank.vector3("min", &WallSpec::min, {.unit = "m", .doc = "Lower corner of the inside.", .required = true})
@@ -168,6 +222,17 @@ Object<Scene> buildSceneSchema() {
   solid.vector3("min", &WallSpec::min, {.unit = "m", .doc = "Lower corner.", .required = true})
       .vector3("max", &WallSpec::max, {.unit = "m", .doc = "Upper corner.", .required = true})
       .integer("layers", &WallSpec::layers, {.doc = "Layers of boundary particles.", .min = 1, .max = 4});
+
+  auto wallShape = [&](const std::string& type, const std::string& title) {
+    Object<WallSpec> o(title);
+    addShape(o, type);
+    o.choice("side", &WallSpec::side, {{"inside", WallSide::Inside}, {"outside", WallSide::Outside}},
+             {.doc = "`inside`: the shape is the fluid's cavity, a container (the wall is a shell around it); "
+                     "`outside`: the shape is solid, an obstacle or a vessel's wall (a revolution with a thickness).",
+              .required = true})
+        .integer("layers", &WallSpec::layers, {.doc = "Layers of boundary particles.", .min = 1, .max = 4});
+    return o;
+  };
 
   Object<InitialSpec> initial("how the fluid starts");
   initial
@@ -195,10 +260,27 @@ Object<Scene> buildSceneSchema() {
       .object("time", &Scene::time, time, {.doc = "Time stepping."})
       .object("model", &Scene::solver, model, {.doc = "Mixture model and numerics."})
       .object("domain", &Scene::domain, domain, {.doc = "Simulation domain.", .required = true})
-      .taggedList("fluid", &Scene::fluid, &FluidBlockSpec::type, {{"box", box}},
-                  {.doc = "Fluid regions.", .minItems = 1, .required = true})
-      .taggedList("walls", &Scene::walls, &WallSpec::type, {{"tank", tank}, {"solid_box", solid}},
-                  {.doc = "Walls sampled with boundary particles."})
+      .taggedList("fluid", &Scene::fluid, &FluidBlockSpec::type,
+                  {{"box", box},
+                   {"sphere", fluidShape("sphere", "a ball of fluid")},
+                   {"cylinder", fluidShape("cylinder", "a cylinder of fluid")},
+                   {"revolution", fluidShape("revolution", "fluid in a solid of revolution")},
+                   {"mesh", fluidShape("mesh", "fluid filling a closed mesh")}},
+                  {.doc = "Fluid regions: boxes, fitted to the walls they touch, or shapes, filled with the lattice "
+                          "points inside them (and inside the domain) but for those closer than 0.9 spacings to a wall "
+                          "particle.",
+                   .minItems = 1,
+                   .required = true})
+      .taggedList("walls", &Scene::walls, &WallSpec::type,
+                  {{"tank", tank},
+                   {"solid_box", solid},
+                   {"sphere", wallShape("sphere", "a spherical wall")},
+                   {"cylinder", wallShape("cylinder", "a cylindrical wall with flat ends")},
+                   {"revolution", wallShape("revolution", "a wall of revolution: a glass, a funnel")},
+                   {"mesh", wallShape("mesh", "a wall given by a closed triangle mesh (OBJ)")}},
+                  {.doc = "Walls sampled with boundary particles: boxes on the lattice, shapes with `layers` layers "
+                          "of samples spread evenly over their surfaces, no hole wider than the spacing "
+                          "(geometry/shell_sampling.hpp). The preview renderer outlines boxes only."})
       .object("initial", &Scene::initial, initial, {.doc = "How the fluid starts."})
       .object("output", &Scene::output, output, {.doc = "Output."});
   return scene;

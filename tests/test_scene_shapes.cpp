@@ -1,0 +1,142 @@
+// Walls and fluids of any shape in scene files (sphere, cylinder, revolution, mesh): a glass of
+// revolution filled at rest stays at rest, a sealed mesh container keeps its fluid, and bad
+// shapes are refused naming the wall and the reason.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "geometry/revolution_shape.hpp"
+#include "geometry/transform.hpp"
+#include "geometry/triangle_mesh.hpp"
+#include "io/simulation.hpp"
+#include "test_support.hpp"
+
+using namespace mixsph;
+
+namespace {
+
+// A glass (a floor and a bowl widening upwards, 2 spacings of wall) holding a frustum of fluid
+// 0.06 m deep, at s = 0.005 m.
+const char* kGlass = R"({
+  "name": "glass",
+  "phases": [ {"name": "a", "density": 1000}, {"name": "b", "density": 1000} ],
+  "particles": {"spacing": 0.005},
+  "time": {"end": 0.3, "frame_rate": 20},
+  "domain": {"min": [0, 0, 0], "max": [0.12, 0.16, 0.12]},
+  "fluid": [ {"type": "revolution", "profile": [{"r": 0, "h": 0}, {"r": 0.03, "h": 0}, {"r": 0.035, "h": 0.06}],
+              "translate": [0.06, 0.02, 0.06], "fractions": [0.5, 0.5]} ],
+  "walls": [ {"type": "revolution", "side": "outside", "thickness": 0.01,
+              "profile": [{"r": 0, "h": 0}, {"r": 0.03, "h": 0}, {"r": 0.035, "h": 0.06}, {"r": 0.045, "h": 0.12}],
+              "translate": [0.06, 0.02, 0.06]} ]
+})";
+
+// The bunny of data/bunny.obj scaled to 0.135 m, sealed, filled with fluid.
+std::string bunnyScene(const std::string& file) {
+  return R"({
+  "name": "bunny",
+  "phases": [ {"name": "a", "density": 1000}, {"name": "b", "density": 1000} ],
+  "particles": {"spacing": 0.005},
+  "time": {"end": 0.3, "frame_rate": 20},
+  "domain": {"min": [0, 0, 0], "max": [0.16, 0.16, 0.14]},
+  "fluid": [ {"type": "mesh", "file": ")" +
+         file + R"(", "scale": [0.014, 0.014, 0.014], "translate": [0.08, 0.01, 0.07], "fractions": [0.5, 0.5]} ],
+  "walls": [ {"type": "mesh", "side": "inside", "file": ")" +
+         file + R"(", "scale": [0.014, 0.014, 0.014], "translate": [0.08, 0.01, 0.07]} ]
+})";
+}
+
+std::string errorOf(const std::string& json, const std::vector<std::string>& set) {
+  try {
+    schema::Json doc = schema::Json::parse(json);
+    for (const auto& o : set) applyOverride(doc, o);
+    Simulation sim(readScene(doc, "s.json"), "s.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Shapes, AGlassFilledAtRestStaysAtRest) {
+  Simulation sim(test::sceneFromJson(kGlass), "glass");
+  MixtureSolver& s = sim.solver();
+  // The lattice points of the cavity but for those closer than 0.9 s to the wall: measured
+  // 1,438 of the frustum's 1,596 spacings cubed.
+  const double s3 = std::pow(0.005, 3);
+  const double cavity = RevolutionShape({{0, 0}, {0.03, 0}, {0.035, 0.06}}, 0).volume() / s3;
+  RecordProperty("particles", std::to_string(s.particleCount()));
+  EXPECT_GT(s.particleCount(), 0.85 * cavity);
+  EXPECT_LT(s.particleCount(), cavity);
+  double lateMax = 0;
+  while (s.time() < 0.3 - 1e-9) {
+    s.step();
+    if (s.time() < 0.15) continue;
+    const auto u = s.store().get(s.fields().u);
+    for (Index i = 0; i < s.particleCount(); ++i) lateMax = std::max(lateMax, double(norm(u[i])));
+  }
+  // Measured 0.0074 m/s at 0.5 s.
+  RecordProperty("late_max_speed", std::to_string(lateMax));
+  EXPECT_LT(lateMax, 0.05);
+  // Every particle inside the bowl: above its floor, within its radius at its height.
+  const auto x = s.store().get(s.fields().x);
+  for (Index i = 0; i < s.particleCount(); ++i) {
+    const double h = x.y[i] - 0.02, r = std::hypot(x.x[i] - 0.06, x.z[i] - 0.06);
+    ASSERT_GT(h, 0.0) << "particle " << i;
+    ASSERT_LT(r, 0.03 + std::max(h, 0.0) / 0.06 * 0.005) << "particle " << i;
+  }
+  EXPECT_EQ(s.particleCount(), s.initialParticleCount());
+}
+
+// A sealed container of mesh walls keeps every particle inside it. (Filled to the brim, the
+// fluid does not come to rest within 0.3 s: it moves at up to 0.7 m/s, fastest in the head
+// below the ears, and its energy falls by 0.058 J/kg, as if it sank by 6 mm on average; the
+// cause is not established. The glass above comes to rest.)
+TEST(Shapes, ASealedBunnyHoldsItsFluid) {
+  const std::string file = test::sourceDir() + "/data/bunny.obj";
+  Simulation sim(test::sceneFromJson(bunnyScene(file)), "bunny");
+  MixtureSolver& s = sim.solver();
+  const TriangleMesh bunny =
+      TriangleMesh::loadObj(file).transformed(Transform::fromParts({0.014, 0.014, 0.014}, {0, 1, 0}, 0, {0.08, 0.01, 0.07}));
+  const double volume = bunny.volume() / std::pow(0.005, 3);
+  RecordProperty("particles", std::to_string(s.particleCount()));
+  EXPECT_GT(s.particleCount(), 0.7 * volume);
+  EXPECT_LT(s.particleCount(), volume);
+  while (s.time() < 0.3 - 1e-9) s.step();
+  const auto x = s.store().get(s.fields().x);
+  Index outside = 0;
+  for (Index i = 0; i < s.particleCount(); ++i) outside += bunny.contains(Vec3d(x[i])) ? 0 : 1;
+  EXPECT_EQ(outside, 0);
+  EXPECT_EQ(s.particleCount(), s.initialParticleCount());
+}
+
+TEST(Shapes, AMeshIsFoundBesideTheSceneFile) {
+  const std::filesystem::path dir = std::filesystem::path(test::testPath("scene.json")).parent_path();
+  std::filesystem::copy_file(test::sourceDir() + "/data/bunny.obj", dir / "bunny.obj",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(dir / "scene.json") << bunnyScene("bunny.obj");
+  const Scene scene = loadScene((dir / "scene.json").string(), {"time.end=0.001"});
+  EXPECT_EQ(scene.walls[0].file, (dir / "bunny.obj").lexically_normal().string());
+  Simulation sim(scene, "scene.json");
+  EXPECT_GT(sim.solver().particleCount(), 1000u);
+}
+
+TEST(Shapes, BadShapesAreRefusedNamingTheWallAndTheReason) {
+  const std::string missing = errorOf(bunnyScene("/nonexistent/bunny.obj"), {});
+  EXPECT_NE(missing.find("walls[0]"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("/nonexistent/bunny.obj"), std::string::npos) << missing;
+  const std::string crossing =
+      errorOf(kGlass, {R"(walls[0].profile=[{"r":0,"h":0},{"r":0.04,"h":0},{"r":0.01,"h":0.05},{"r":0.04,"h":0.01}])"});
+  EXPECT_NE(crossing.find("walls[0]"), std::string::npos) << crossing;
+  EXPECT_NE(crossing.find("crosses itself"), std::string::npos) << crossing;
+  const std::string side = errorOf(kGlass, {"walls[0].side=\"middle\""});
+  EXPECT_NE(side.find("walls[0].side"), std::string::npos) << side;
+  const std::string empty = errorOf(kGlass, {"fluid[0].translate=[1,1,1]"});
+  EXPECT_NE(empty.find("fluid[0]"), std::string::npos) << empty;
+  EXPECT_NE(empty.find("holds no particle"), std::string::npos) << empty;
+}
