@@ -88,7 +88,9 @@ TEST(Scene, ErrorsNameTheJsonPath) {
             "s.json: fluid[0].type: unknown type \"torus\"; valid: `box` | `sphere` | `cylinder` | `revolution` | `mesh`");
   EXPECT_EQ(errorWith("fluid[0].type=\"sphere\""),
             "s.json: fluid[0].min: unknown field; valid here: center, radius, scale, rotate, translate, fractions, "
-            "velocity");
+            "fractions_below, fractions_above, plane, velocity");
+  EXPECT_EQ(errorWith("fluid[0].fractions=[]"),
+            "s.json: fluid[0]: missing `fractions` (or `fractions_below` and `fractions_above`)");
   EXPECT_EQ(errorWith("walls[0].open=[\"top\"]"),
             "s.json: walls[0].open[0]: unknown face \"top\"; valid: -x, +x, -y, +y, -z, +z");
   EXPECT_EQ(errorWith("time.cfl=0.5"), "");

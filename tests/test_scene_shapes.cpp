@@ -93,10 +93,12 @@ TEST(Shapes, AGlassFilledAtRestStaysAtRest) {
   EXPECT_EQ(s.particleCount(), s.initialParticleCount());
 }
 
-// A sealed container of mesh walls keeps every particle inside it. (Filled to the brim, the
-// fluid does not come to rest within 0.3 s: it moves at up to 0.7 m/s, fastest in the head
-// below the ears, and its energy falls by 0.058 J/kg, as if it sank by 6 mm on average; the
-// cause is not established. The glass above comes to rest.)
+// A sealed container of mesh walls keeps every particle inside it. (It does not come to rest
+// within 0.3 s: 3,576 of the 3,745 particles move faster than 0.1 m/s at 0.02 s and the
+// centroid drops 4.2 mm by 0.06 s, as the fluid settles into the gaps of up to 2 s that the
+// cut lattice leaves beside the curved wall; then up to 0.7 m/s in the head. Moving the points
+// beside the walls out to a box's first-layer distance instead made the glass and the bunny
+// blow up in their first step; fitting a fill to curved walls is still to do.)
 TEST(Shapes, ASealedBunnyHoldsItsFluid) {
   const std::string file = test::sourceDir() + "/data/bunny.obj";
   Simulation sim(test::sceneFromJson(bunnyScene(file)), "bunny");
@@ -139,4 +141,38 @@ TEST(Shapes, BadShapesAreRefusedNamingTheWallAndTheReason) {
   const std::string empty = errorOf(kGlass, {"fluid[0].translate=[1,1,1]"});
   EXPECT_NE(empty.find("fluid[0]"), std::string::npos) << empty;
   EXPECT_NE(empty.find("holds no particle"), std::string::npos) << empty;
+}
+
+// A two-coloured fill: the fractions of each particle by its side of a plane, for a shape and
+// a box alike.
+TEST(Shapes, APlaneSplitsAFillIntoTwoColours) {
+  for (const char* region : {R"({"type":"box","min":[0.01,0.01,0.01],"max":[0.09,0.09,0.09]})",
+                             R"({"type":"sphere","center":[0.05,0.05,0.05],"radius":0.04})"}) {
+    schema::Json doc = schema::Json::parse(R"({
+      "name": "split", "phases": [ {"name": "red", "density": 1000}, {"name": "green", "density": 1000} ],
+      "particles": {"spacing": 0.01}, "domain": {"min": [0, 0, 0], "max": [0.1, 0.1, 0.1]},
+      "fluid": [], "walls": [] })");
+    schema::Json fluid = schema::Json::parse(region);
+    fluid["fractions_below"] = {1, 0};
+    fluid["fractions_above"] = {0, 1};
+    fluid["plane"] = {{"point", {0, 0.0512, 0}}, {"normal", {0, 1, 1}}};  // off the lattice points
+    doc["fluid"].push_back(fluid);
+    Simulation sim(readScene(doc, "split.json"), "split");
+    const MixtureSolver& s = sim.solver();
+    const auto x = s.store().get(s.fields().x);
+    const auto a = s.store().get(s.fields().alpha);
+    Index below = 0;
+    for (Index i = 0; i < s.particleCount(); ++i) {
+      const bool under = (x.y[i] - 0.0512) + x.z[i] < 0;
+      EXPECT_EQ(a[2 * i], under ? 1 : 0) << "particle " << i;
+      below += under;
+    }
+    EXPECT_GT(below, 0u);
+    EXPECT_LT(below, s.particleCount());
+  }
+  const std::string both = errorOf(kGlass, {"fluid[0].fractions_below=[1,0]", "fluid[0].fractions_above=[0,1]"});
+  EXPECT_NE(both.find("not both"), std::string::npos) << both;
+  const std::string sum = errorOf(kGlass, {"fluid[0].fractions=[]", "fluid[0].fractions_below=[1,0]",
+                                           "fluid[0].fractions_above=[0.5,0.6]"});
+  EXPECT_NE(sum.find("fluid[0].fractions_above: must sum to 1"), std::string::npos) << sum;
 }

@@ -49,12 +49,26 @@ struct ShapeSpec {
   Vec3d translate;
 };
 
+// A plane through `point` with the normal `normal` (any length but zero): "above" is the side
+// the normal points to.
+struct PlaneSpec {
+  Vec3d point, normal{0, 1, 0};
+};
+
 // A region filled with fluid particles on a lattice of the particle spacing: a box, or a shape.
 struct FluidBlockSpec : ShapeSpec {
   std::string type = "box";
   Vec3d min, max;                 // box corners (m)
-  std::vector<double> fractions;  // alpha_k, one per phase, summing to 1
-  Vec3d velocity;                 // initial velocity of every phase (m/s)
+  std::vector<double> fractions;  // alpha_k, one per phase, summing to 1; or, split by a plane:
+  std::vector<double> fractionsBelow, fractionsAbove;
+  PlaneSpec plane;
+  Vec3d velocity;  // initial velocity of every phase (m/s)
+
+  // The fractions a particle at x starts with.
+  const std::vector<double>& fractionsAt(const Vec3d& x) const {
+    if (fractionsBelow.empty()) return fractions;
+    return dot(x - plane.point, plane.normal) < 0 ? fractionsBelow : fractionsAbove;
+  }
 };
 
 // Which side of a shaped wall the fluid is on.

@@ -1,5 +1,7 @@
 #include "scene/scene_builder.hpp"
 
+#include <algorithm>
+#include <limits>
 #include <memory>
 
 #include "boundaries/particle_walls.hpp"
@@ -55,11 +57,11 @@ std::unique_ptr<Shape> makeShape(const ShapeSpec& spec, const std::string& type,
   }
 }
 
-// Which fluid particles lie closer than `radius` to a wall particle.
-std::vector<Index> particlesNearWalls(const std::vector<Vec3>& fluidX, const SampledScene& s, const Scene& scene,
-                                      double radius, std::vector<Index>* wallHit = nullptr) {
-  std::vector<Index> near;
-  if (s.walls.x.empty() || fluidX.empty()) return near;
+// For each point, the nearest wall particle closer than `radius` (its index in s.walls), or -1.
+std::vector<long> nearestWallParticles(const std::vector<Vec3>& points, const SampledScene& s, const Scene& scene,
+                                       double radius) {
+  std::vector<long> nearest(points.size(), -1);
+  if (s.walls.x.empty() || points.empty()) return nearest;
   const double spacing = scene.solver.spacing;
   Vec3d lo = scene.domain.lo, hi = scene.domain.hi;
   for (const Vec3& p : s.walls.x) {
@@ -67,36 +69,49 @@ std::vector<Index> particlesNearWalls(const std::vector<Vec3>& fluidX, const Sam
     hi = cwiseMax(hi, Vec3d(p));
   }
   const ExecutionPolicy policy;
-  const UniformGrid grid(lo - Vec3d(spacing, spacing, spacing), hi + Vec3d(spacing, spacing, spacing), spacing);
+  const double cell = std::max(spacing, radius);
+  const UniformGrid grid(lo - Vec3d(cell, cell, cell), hi + Vec3d(cell, cell, cell), cell);
   CellSort sort;
   const Vec3Columns walls(s.walls.x);
   sort.sort(policy, grid, Box{lo - Vec3d(1, 1, 1), hi + Vec3d(1, 1, 1)}, walls.view());
   Vec3Columns sorted;
-  std::vector<Index> wallOf;
-  for (Index i : sort.order()) {
-    sorted.push_back(s.walls.x[i]);
-    wallOf.push_back(s.wallOf[i]);
-  }
-  const Vec3Columns fluid(fluidX);
+  for (Index i : sort.order()) sorted.push_back(s.walls.x[i]);
+  const Vec3Columns query(points);
   NeighborList close;
-  close.build(policy, grid, Real(radius), fluid.view(), sorted.view(), sort.cellStart(), false);
-  for (Index i = 0; i < close.size(); ++i)
-    if (!close[i].empty()) {
-      near.push_back(i);
-      if (wallHit) wallHit->push_back(wallOf[*close[i].begin()]);
+  close.build(policy, grid, Real(radius), query.view(), sorted.view(), sort.cellStart(), false);
+  for (Index i = 0; i < close.size(); ++i) {
+    double best = std::numeric_limits<double>::max();
+    for (Index j : close[i]) {
+      const double d2 = squaredNorm(Vec3d(points[i]) - Vec3d(sorted[j]));
+      if (d2 < best) {
+        best = d2;
+        nearest[i] = long(sort.order()[j]);
+      }
     }
-  return near;
+  }
+  return nearest;
+}
+
+// A shape's lattice points but for those closer than 0.9 s to a wall particle (a box's first
+// layer lies s from its wall). Where a curved or tilted wall cuts the lattice, this leaves gaps
+// of up to 2 s beside the wall, which the fluid settles into (tests/test_scene_shapes.cpp).
+std::vector<Vec3> clearOfWalls(const std::vector<Vec3>& points, const SampledScene& s, const Scene& scene) {
+  const std::vector<long> nearest = nearestWallParticles(points, s, scene, 0.9 * scene.solver.spacing);
+  std::vector<Vec3> kept;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (nearest[i] < 0) kept.push_back(points[i]);
+  return kept;
 }
 
 // Fluid particles closer than s/2 to a wall particle would start inside the wall.
 void checkClearOfWalls(const SampledScene& s, const Scene& scene, const std::vector<Index>& blockOf,
                        const std::string& where) {
-  std::vector<Index> wallOf;
-  const std::vector<Index> near = particlesNearWalls(s.fluid.x, s, scene, 0.5 * scene.solver.spacing, &wallOf);
-  if (!near.empty())
-    throw InputError(where + ": " + schema::elementPath("fluid", blockOf[near[0]]),
-                     "fluid starts inside " + schema::elementPath("walls", wallOf[0]) +
-                         " (closer than half a particle spacing to its boundary particles)");
+  const std::vector<long> nearest = nearestWallParticles(s.fluid.x, s, scene, 0.5 * scene.solver.spacing);
+  for (std::size_t i = 0; i < nearest.size(); ++i)
+    if (nearest[i] >= 0)
+      throw InputError(where + ": " + schema::elementPath("fluid", blockOf[i]),
+                       "fluid starts inside " + schema::elementPath("walls", s.wallOf[nearest[i]]) +
+                           " (closer than half a particle spacing to its boundary particles)");
 }
 
 }  // namespace
@@ -146,26 +161,17 @@ SampledScene sampleScene(const Scene& scene, const std::string& where) {
       step = boxLattice.step;
       if (points.empty()) throw InputError(path, "the box is thinner than the particle spacing and holds no particle");
     } else {
-      // The lattice points inside the shape and the domain, but for those closer than 0.9 s to
-      // a wall particle (a flat wall's first layer lies s from the fluid's).
+      // The lattice points inside the shape and the domain, clear of the walls.
       const std::unique_ptr<Shape> shape = makeShape(block, block.type, path);
-      const std::vector<Vec3> inside = fillLattice(*shape, lattice, Aabb{scene.domain.lo, scene.domain.hi});
-      const std::vector<Index> near = particlesNearWalls(inside, s, scene, 0.9 * spacing);
-      std::size_t next = 0;
-      for (Index i = 0; i < inside.size(); ++i) {
-        if (next < near.size() && near[next] == i) {
-          ++next;
-          continue;
-        }
-        points.push_back(inside[i]);
-      }
+      points = clearOfWalls(fillLattice(*shape, lattice, Aabb{scene.domain.lo, scene.domain.hi}), s, scene);
       if (points.empty())
         throw InputError(path, "the shape holds no particle inside the domain and clear of the walls");
     }
     for (const Vec3& p : points) {
       s.fluid.x.push_back(p);
       s.fluid.u.push_back(Vec3(block.velocity));
-      for (Index k = 0; k < K; ++k) s.fluid.alpha.push_back(Real(block.fractions[k]));
+      const std::vector<double>& fractions = block.fractionsAt(Vec3d(p));
+      for (Index k = 0; k < K; ++k) s.fluid.alpha.push_back(Real(fractions[k]));
       blockOf.push_back(Index(b));
     }
     if (scene.initial.hydrostatic)

@@ -82,11 +82,24 @@ void validateRelations(Scene& s) {
   for (std::size_t b = 0; b < s.fluid.size(); ++b) {
     const FluidBlockSpec& f = s.fluid[b];
     const std::string p = schema::elementPath("fluid", b);
-    check(f.fractions.size() == K, p + ".fractions",
-          "must have one value per phase (" + std::to_string(K) + "), got " + std::to_string(f.fractions.size()));
-    double sum = 0;
-    for (double a : f.fractions) sum += a;
-    check(std::abs(sum - 1.0) <= 1e-6, p + ".fractions", "must sum to 1, got " + schema::dump(Json(sum)));
+    const bool split = !f.fractionsBelow.empty() || !f.fractionsAbove.empty();
+    check(split != !f.fractions.empty(), p,
+          split ? "give `fractions` or `fractions_below` and `fractions_above`, not both"
+                : "missing `fractions` (or `fractions_below` and `fractions_above`)");
+    auto checkFractions = [&](const std::vector<double>& a, const std::string& key) {
+      check(a.size() == K, p + "." + key,
+            "must have one value per phase (" + std::to_string(K) + "), got " + std::to_string(a.size()));
+      double sum = 0;
+      for (double v : a) sum += v;
+      check(std::abs(sum - 1.0) <= 1e-6, p + "." + key, "must sum to 1, got " + schema::dump(Json(sum)));
+    };
+    if (split) {
+      checkFractions(f.fractionsBelow, "fractions_below");
+      checkFractions(f.fractionsAbove, "fractions_above");
+      check(dot(f.plane.normal, f.plane.normal) > 0, p + ".plane.normal", "must not be zero");
+    } else {
+      checkFractions(f.fractions, "fractions");
+    }
     if (f.type != "box") continue;  // shapes: checked as they are built (scene_builder.cpp)
     for (int d = 0; d < 3; ++d) check(f.min[d] < f.max[d], p, "min must be below max on every axis");
     check(inside(f.min, f.max, s.domain, tol), p,

@@ -190,13 +190,20 @@ Object<Scene> buildSceneSchema() {
                 .required = true});
 
   // What every fluid region has besides its shape.
-  auto addContents = [](Object<FluidBlockSpec>& o) {
+  Object<PlaneSpec> plane("a plane");
+  plane.vector3("point", &PlaneSpec::point, {.unit = "m", .doc = "A point of the plane."})
+      .vector3("normal", &PlaneSpec::normal, {.doc = "Its normal, towards \"above\" (any length but zero)."});
+  auto addContents = [plane](Object<FluidBlockSpec>& o) {
     o.numbers("fractions", &FluidBlockSpec::fractions,
-              {.doc = "Volume fraction of each phase, in the order of `phases`; they sum to 1.",
-               .minItems = 1,
+              {.doc = "Volume fraction of each phase, in the order of `phases`; they sum to 1. Give this, or "
+                      "`fractions_below` and `fractions_above` with a `plane`.",
                .min = 0,
-               .max = 1,
-               .required = true})
+               .max = 1})
+        .numbers("fractions_below", &FluidBlockSpec::fractionsBelow,
+                 {.doc = "A two-coloured fill: the fractions of the particles below `plane`.", .min = 0, .max = 1})
+        .numbers("fractions_above", &FluidBlockSpec::fractionsAbove,
+                 {.doc = "The fractions of the particles on or above `plane`.", .min = 0, .max = 1})
+        .object("plane", &FluidBlockSpec::plane, plane, {.doc = "The plane splitting a two-coloured fill."})
         .vector3("velocity", &FluidBlockSpec::velocity, {.unit = "m/s", .doc = "Initial velocity of every phase."});
   };
   Object<FluidBlockSpec> box("a box of fluid");
