@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "io/ply_writer.hpp"
 #include "io/simulation.hpp"
 #include "test_support.hpp"
@@ -33,7 +35,8 @@ TEST(Ply, HasTheDocumentedPropertiesAndTheSolverValuesInIdOrder) {
   const test::Ply ply = test::decodePly(encodePly(s));
   const std::vector<std::string> expected{"x",        "y",       "z",       "vx",    "vy",    "vz",      "density",
                                           "pressure", "alpha_0", "u_0_x",   "u_0_y", "u_0_z", "alpha_1", "u_1_x",
-                                          "u_1_y",    "u_1_z",   "alpha_2", "u_2_x", "u_2_y", "u_2_z",   "id"};
+                                          "u_1_y",    "u_1_z",   "alpha_2", "u_2_x", "u_2_y", "u_2_z",   "id",
+                                          "red",      "green",   "blue"};
   EXPECT_EQ(ply.properties, expected);
   ASSERT_EQ(ply.count, s.particleCount());
   const FieldStore& st = s.store();
@@ -57,6 +60,12 @@ TEST(Ply, HasTheDocumentedPropertiesAndTheSolverValuesInIdOrder) {
       EXPECT_EQ(r[8 + 4 * k], alpha[3 * i + k]);
       EXPECT_EQ(r[9 + 4 * k], uk[3 * i + k].x);
       EXPECT_EQ(r[11 + 4 * k], uk[3 * i + k].z);
+    }
+    // The colour: the phases' colours blended by the fractions, in 0..255.
+    for (int d = 0; d < 3; ++d) {
+      double c = 0;
+      for (int k = 0; k < 3; ++k) c += s.phases()[k].color[d] * alpha[3 * i + k];
+      EXPECT_NEAR(r[21 + d], 255 * std::clamp(c, 0.0, 1.0), 0.5 + 1e-9);
     }
   }
 }

@@ -56,7 +56,7 @@ inline Vec3d phaseMomentum(const MixtureSolver& s) {
 }
 
 // A binary PLY frame (io/ply_writer.hpp) decoded: its property names and, per vertex, their
-// values as double (float and uint properties, 4 bytes each).
+// values as double (float and uint properties, 4 bytes each; uchar, 1 byte).
 struct Ply {
   std::vector<std::string> properties;
   std::size_t count = 0;
@@ -88,6 +88,11 @@ inline Ply decodePly(const std::string& bytes) {
   for (std::size_t v = 0; v < ply.count; ++v) {
     std::vector<double> row;
     for (const std::string& t : types) {
+      if (t == "uchar") {
+        row.push_back(double(std::uint8_t(bytes[offset])));
+        offset += 1;
+        continue;
+      }
       if (t == "float") {
         float f;
         std::memcpy(&f, bytes.data() + offset, 4);

@@ -1,6 +1,9 @@
 #include "io/ply_writer.hpp"
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <sstream>
 
@@ -28,10 +31,14 @@ std::string encodePly(const MixtureSolver& solver) {
   for (Index k = 0; k < K; ++k)
     header << "property float alpha_" << k << "\nproperty float u_" << k << "_x\nproperty float u_" << k
            << "_y\nproperty float u_" << k << "_z\n";
-  header << "property uint id\nend_header\n";
+  // The display colour, the phases' colours blended by their fractions: what Blender, MeshLab
+  // and Houdini show as vertex colours.
+  header << "property uint id\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
 
   const std::size_t floats = 8 + 4 * std::size_t(K);
-  const std::size_t stride = floats * 4 + 4;
+  const std::size_t stride = floats * 4 + 4 + 3;
+  Vec3d colors[kMaxPhases];
+  for (Index k = 0; k < K; ++k) colors[k] = solver.phases()[k].color;
   std::string out = header.str();
   const std::size_t start = out.size();
   out.resize(start + stride * n);
@@ -66,6 +73,10 @@ std::string encodePly(const MixtureSolver& solver) {
     std::memcpy(dst, v, floats * 4);
     const std::uint32_t pid = id[i];
     std::memcpy(dst + floats * 4, &pid, 4);
+    Vec3d c;
+    for (Index k = 0; k < K; ++k) c += colors[k] * double(alpha[std::size_t(i) * K + k]);
+    for (int d = 0; d < 3; ++d)
+      dst[floats * 4 + 4 + d] = char(std::uint8_t(std::lround(255 * std::clamp(c[d], 0.0, 1.0))));
   });
   return out;
 }

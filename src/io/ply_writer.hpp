@@ -1,8 +1,10 @@
 #pragma once
 // Frames as binary little-endian PLY: one vertex per fluid particle, in particle-id order,
 // with float properties x y z vx vy vz density pressure, then per phase k
-// alpha_k u_k_x u_k_y u_k_z, then the uint id. ParaView, Houdini and Blender read it; so
-// does a few lines of Python (tests/read_ply.py).
+// alpha_k u_k_x u_k_y u_k_z, then the uint id, then uchar red green blue: the phases'
+// display colours blended by the fractions, which Blender, MeshLab and Houdini show as vertex
+// colours. ParaView, Houdini and Blender read it; so does a few lines of Python
+// (tests/read_ply.py).
 
 #include <string>
 
