@@ -48,7 +48,7 @@ TEST(Walls, AreFrictionlessUnlessFrictionIsAskedFor) {
 
 // The dam break of the transport scene (reduced): the surge front with the default walls runs
 // within 3 % of the front with frictionless walls (wall_viscosity 0), while the first walls'
-// friction (0.02) held it 9 % back at 0.3 s. No particle leaves the tank.
+// friction (0.02) held it 10 % back at 0.3 s (0.625 against 0.691 m). No particle leaves the tank.
 TEST(Walls, DefaultWallsDoNotBrakeADamBreakFront) {
   const std::string scenes = std::string(MIXSPH_SOURCE_DIR) + "/scenes";
   const double defaults = measureDamBreakFront(scenes, 0.3, {});

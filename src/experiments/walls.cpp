@@ -65,8 +65,7 @@ RestTank measureRestTank(const std::vector<std::string>& overrides, double end, 
   const double e0 = d0.kineticEnergy + d0.potentialEnergy;
   RestTank r;
   sim.run({}, nullptr, nullptr, [&](const FrameRecord& f) {
-    const MixtureDiagnostics d = diagnose(s);
-    r.energyGrowth = std::max(r.energyGrowth, (d.kineticEnergy + d.potentialEnergy - e0) / d0.mass);
+    r.energyGrowth = std::max(r.energyGrowth, (f.kineticEnergy + f.potentialEnergy - e0) / d0.mass);
     if (f.time < 0.5 * end - 1e-9) return;
     r.maxSpeed = std::max(r.maxSpeed, f.maxSpeed);
     const auto x = s.store().get(s.fields().x);

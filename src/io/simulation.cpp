@@ -13,17 +13,10 @@
 
 namespace mixsph {
 
-bool scenePutsEnergyIn(const Scene&) {
-  // Inflow (emitters) and prescribed wall motion do work on the fluid; answer true here for a
-  // scene that has either, once they exist.
-  return false;
-}
-
 Simulation::Simulation(Scene scene, std::string source, ExecutionPolicy policy)
     : scene_(std::move(scene)), source_(std::move(source)) {
   solver_ = makeSolver(scene_, source_, policy);
   volume0_ = diagnose(*solver_).volume;
-  energyInput_ = scenePutsEnergyIn(scene_);
 }
 
 std::uint64_t Simulation::totalSteps(const RunLimits& limits) const {

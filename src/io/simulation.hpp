@@ -63,7 +63,8 @@ class Simulation {
   schema::Json summary(const RunResult& result) const;
 
   // Whether something puts energy into the fluid (inflow, moving walls), so that its total energy
-  // may rightly grow and run() does not warn when it does. Starts as scenePutsEnergyIn(scene).
+  // may rightly grow and run() does not warn when it does. False until scenes can have inflow
+  // or moving walls.
   bool energyInput() const { return energyInput_; }
   void setEnergyInput(bool on) { energyInput_ = on; }
 
@@ -77,9 +78,5 @@ class Simulation {
   std::vector<double> volume0_;
   bool energyInput_ = false;
 };
-
-// The hook for scenes that do work on the fluid: true where the scene has inflow or moving walls
-// (none exists yet, so always false); such runs skip the energy-growth warning.
-bool scenePutsEnergyIn(const Scene& scene);
 
 }  // namespace mixsph

@@ -22,7 +22,7 @@ RenderScene renderSceneOf(const Scene& scene) {
   for (const Phase& p : scene.phases) r.phaseColors.push_back(p.color);
   r.domain = scene.domain;
   for (const WallSpec& w : scene.walls)
-    if (w.type == "tank" || w.type == "solid_box") r.walls.push_back(Box{w.min, w.max});  // shapes: not outlined
+    if (w.isBox()) r.walls.push_back(Box{w.min, w.max});  // shapes: not outlined
   r.frameRate = scene.time.frameRate;
   return r;
 }

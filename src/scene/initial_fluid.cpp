@@ -23,7 +23,7 @@ BoxContact wallContacts(const Vec3d& lo, const Vec3d& hi, const std::vector<Wall
   const double tol = 0.5 * spacing;
   BoxContact c;
   for (const WallSpec& w : walls) {
-    if (w.type != "tank" && w.type != "solid_box") continue;  // shapes are not fitted to
+    if (!w.isBox()) continue;  // shapes are not fitted to
     for (int d = 0; d < 3; ++d) {
       const int e = (d + 1) % 3, f = (d + 2) % 3;
       const bool covers = overlap(lo[e], hi[e], w.min[e], w.max[e], tol) && overlap(lo[f], hi[f], w.min[f], w.max[f], tol);

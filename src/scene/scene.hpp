@@ -84,6 +84,9 @@ struct WallSpec : ShapeSpec {
   std::vector<std::string> open{"+y"};  // container faces left open (tank only)
   int layers = 2;                       // boundary particle layers (a second layer stops splashes)
   WallSide side = WallSide::Inside;     // shapes only
+
+  // A box (`tank`, `solid_box`: min, max, sampled on the lattice) rather than a shape.
+  bool isBox() const { return type == "tank" || type == "solid_box"; }
 };
 
 // How the fluid starts (docs/scene-reference.md, `initial`).

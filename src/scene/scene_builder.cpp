@@ -52,8 +52,6 @@ std::unique_ptr<Shape> makeShape(const ShapeSpec& spec, const std::string& type,
     return std::make_unique<TransformedShape>(std::move(local), place);
   } catch (const InputError& e) {
     throw InputError(path, e.what());
-  } catch (const std::invalid_argument& e) {
-    throw InputError(path, e.what());
   }
 }
 

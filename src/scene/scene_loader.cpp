@@ -116,7 +116,7 @@ void validateRelations(Scene& s) {
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
     const WallSpec& wall = s.walls[w];
     const std::string p = schema::elementPath("walls", w);
-    if (wall.type != "tank" && wall.type != "solid_box") continue;  // shapes: as they are built
+    if (!wall.isBox()) continue;  // shapes: as they are built
     for (int d = 0; d < 3; ++d) check(wall.min[d] < wall.max[d], p, "min must be below max on every axis");
     for (std::size_t f = 0; f < wall.open.size(); ++f)
       check(faces.count(wall.open[f]) == 1, schema::elementPath(p + ".open", f),
