@@ -85,7 +85,8 @@ add_library(mixsph_geometry STATIC src/geometry/transform.cpp src/geometry/shape
 target_link_libraries(mixsph_geometry PUBLIC mixsph_core PRIVATE tinyobjloader::tinyobjloader)
 
 add_library(mixsph_boundaries STATIC src/boundaries/boundary_particles.cpp src/boundaries/particle_walls.cpp
-                                     src/boundaries/wall_sampling.cpp)
+                                     src/boundaries/wall_sampling.cpp src/boundaries/wall_motion.cpp
+                                     src/boundaries/moving_walls.cpp)
 target_link_libraries(mixsph_boundaries PUBLIC mixsph_neighbors)
 
 add_library(mixsph_transport STATIC src/transport/phase_transport.cpp src/transport/lambda_correction.cpp

@@ -23,6 +23,9 @@ class BoundaryModel {
   // Once, before the first step: the grid the fluid is searched with.
   virtual void prepare(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
                        Real spacing) = 0;
+  // Every step, before the neighbour search: moving walls take their place at time t.
+  virtual void moveTo(const ExecutionPolicy& /*policy*/, const UniformGrid& /*grid*/, double /*t*/) {}
+  virtual bool moves() const { return false; }
   // Every step, after the fluid is sorted (fluidCellStart: its cell ranges in `grid`): which
   // wall samples each fluid particle sees.
   virtual void findNeighbors(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,

@@ -22,17 +22,14 @@ void BoundaryParticles::prepare(const ExecutionPolicy& policy, const UniformGrid
   sort.sort(policy, grid, everywhere, x_.view());
   {
     Vec3Columns x, normal;
-    std::vector<Vec3> v(v_.size());
     std::vector<Real> volume(volume_.size());
     const auto order = sort.order();
     for (Index i = 0; i < order.size(); ++i) {
       x.push_back(x_[order[i]]);
-      if (!v_.empty()) v[i] = v_[order[i]];
       normal.push_back(normal_[order[i]]);
       volume[i] = volume_[order[i]];
     }
     x_ = std::move(x);
-    v_.swap(v);
     normal_ = std::move(normal);
     volume_.swap(volume);
   }

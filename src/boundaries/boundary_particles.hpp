@@ -6,7 +6,7 @@
 //   fluid region) continue that lattice, so V_b is the volume of the particle's lattice cell.
 //   Fluid resting on the lattice then has exactly the rest density, at faces, edges and
 //   corners alike.
-// - Walls sampled on a surface (later: meshes, curved primitives) get Akinci et al.'s (2012)
+// - Walls sampled on a surface (meshes, curved primitives) get Akinci et al.'s (2012)
 //   volume V_b = gamma / sum_b' W_bb' over all boundary neighbours (itself included), which
 //   corrects for uneven sampling. Akinci's gamma = 1 makes a flat single layer 6% too dense
 //   for fluid beside it (h = 2 s), which WCSPH turns into a burst of pressure; gamma =
@@ -41,6 +41,14 @@ struct WallSamples {
   }
 };
 
+// What the walls' density and force loops read of a set of samples, sorted by cell: positions,
+// normals, volumes and, for moving walls, velocities and accelerations (empty for static walls).
+struct WallSampleView {
+  ConstVec3ArrayView x, normal;
+  std::span<const Real> volume;
+  std::span<const Vec3> velocity, acceleration;
+};
+
 class BoundaryParticles {
  public:
   BoundaryParticles() = default;
@@ -49,13 +57,12 @@ class BoundaryParticles {
 
   Index size() const { return x_.size(); }
   ConstVec3ArrayView positions() const { return x_.view(); }
-  // Velocities of moving walls; empty while all walls stand still (then nothing is stored).
-  std::span<const Vec3> velocities() const { return v_; }
   std::span<const Real> volumes() const { return volume_; }
   ConstVec3ArrayView normals() const { return normal_.view(); }
   std::span<const Index> cellStart() const { return cellStart_; }
   // Per grid cell, whether a wall particle is in reach (targetsNearCells).
   std::span<const std::uint8_t> cellsNearWalls() const { return near_; }
+  WallSampleView view() const { return {x_.view(), normal_.view(), volume_, {}, {}}; }
 
   // Sorts the particles by cell of `grid` (the grid the fluid is searched with) and computes
   // the Akinci volumes for fluid spacing s. Called once for static walls.
@@ -66,7 +73,6 @@ class BoundaryParticles {
 
  private:
   Vec3Columns x_, normal_;  // columns: the force loop reads them lane by lane
-  std::vector<Vec3> v_;
   std::vector<Real> volume_;
   std::vector<Index> cellStart_;
   std::vector<std::uint8_t> near_;

@@ -10,6 +10,11 @@ namespace mixsph {
 void ParticleWalls::prepare(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
                             Real spacing) {
   particles_.prepare(policy, grid, kernel, spacing);
+  if (!moving_.empty()) moving_.prepare(policy, grid, kernel, spacing);
+}
+
+void ParticleWalls::moveTo(const ExecutionPolicy& policy, const UniformGrid& grid, double t) {
+  if (!moving_.empty()) moving_.place(policy, grid, t);
 }
 
 void ParticleWalls::findNeighbors(const ExecutionPolicy& policy, const UniformGrid& grid,
@@ -17,36 +22,51 @@ void ParticleWalls::findNeighbors(const ExecutionPolicy& policy, const UniformGr
                                   std::span<const Index> fluidCellStart) {
   neighbors_.buildSorted(policy, grid, kernel.supportRadius(), x, fluidCellStart, particles_.positions(),
                          particles_.cellStart(), /*excludeSelf=*/false, particles_.cellsNearWalls());
+  if (!moving_.empty())
+    movingNeighbors_.buildSorted(policy, grid, kernel.supportRadius(), x, fluidCellStart, moving_.view().x,
+                                 moving_.cellStart(), /*excludeSelf=*/false, moving_.cellsNearWalls());
 }
 
 void ParticleWalls::addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, ConstVec3ArrayView x,
                                std::span<Real> ratio) const {
   const CubicSplineKernel kernel = kernelRef;  // a local copy stays in registers
-  const ConstVec3ArrayView xb = particles_.positions();
-  const auto Vb = particles_.volumes();
-  forEachParticle(policy, x.size(), [&](Index i) {
-    if (neighbors_[i].empty()) return;
-    const Vec3 xi = x[i];
-    Real sum[kLanes] = {};
-    forEachNeighborLane(neighbors_, i, [&](int t, Index b, Real w) {
-      const Real dx = xi.x - xb.x[b], dy = xi.y - xb.y[b], dz = xi.z - xb.z[b];
-      sum[t] += w * Vb[b] * kernel.W(std::sqrt(dx * dx + dy * dy + dz * dz));
+  auto add = [&](const WallSampleView& walls, const NeighborList& neighbors) {
+    const ConstVec3ArrayView xb = walls.x;
+    const auto Vb = walls.volume;
+    forEachParticle(policy, x.size(), [&](Index i) {
+      if (neighbors[i].empty()) return;
+      const Vec3 xi = x[i];
+      Real sum[kLanes] = {};
+      forEachNeighborLane(neighbors, i, [&](int t, Index b, Real w) {
+        const Real dx = xi.x - xb.x[b], dy = xi.y - xb.y[b], dz = xi.z - xb.z[b];
+        sum[t] += w * Vb[b] * kernel.W(std::sqrt(dx * dx + dy * dy + dz * dz));
+      });
+      ratio[i] += laneSum(sum);
     });
-    ratio[i] += laneSum(sum);
-  });
+  };
+  add(particles_.view(), neighbors_);
+  if (!moving_.empty()) add(moving_.view(), movingNeighbors_);
 }
 
 void ParticleWalls::addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
                               std::span<Vec3> f) const {
+  addForcesOf(particles_.view(), neighbors_, policy, kernel, in, f);
+  if (!moving_.empty()) addForcesOf(moving_.view(), movingNeighbors_, policy, kernel, in, f);
+}
+
+void ParticleWalls::addForcesOf(const WallSampleView& walls, const NeighborList& neighbors,
+                                const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
+                                std::span<Vec3> f) const {
   // The variants chosen outside the loops, which a branch would keep from being vectorised.
-  const bool moving = !particles_.velocities().empty(), friction = in.wallFriction > 0;
+  const bool moving = !walls.velocity.empty(), friction = in.wallFriction > 0;
   auto with = [&](auto extrapolated) {
     constexpr bool e = decltype(extrapolated)::value;
     if (moving)
-      friction ? addForcesWith<e, true, true>(policy, kernel, in, f) : addForcesWith<e, true, false>(policy, kernel, in, f);
+      friction ? addForcesWith<e, true, true>(walls, neighbors, policy, kernel, in, f)
+               : addForcesWith<e, true, false>(walls, neighbors, policy, kernel, in, f);
     else
-      friction ? addForcesWith<e, false, true>(policy, kernel, in, f)
-               : addForcesWith<e, false, false>(policy, kernel, in, f);
+      friction ? addForcesWith<e, false, true>(walls, neighbors, policy, kernel, in, f)
+               : addForcesWith<e, false, false>(walls, neighbors, policy, kernel, in, f);
   };
   if (pressure_ == WallPressure::Extrapolated)
     with(std::true_type{});
@@ -55,16 +75,17 @@ void ParticleWalls::addForces(const ExecutionPolicy& policy, const CubicSplineKe
 }
 
 template <bool Extrapolated, bool Moving, bool Friction>
-void ParticleWalls::addForcesWith(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef,
+void ParticleWalls::addForcesWith(const WallSampleView& walls, const NeighborList& neighbors,
+                                  const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef,
                                   const ForceInputs& in, std::span<Vec3> f) const {
   const CubicSplineKernel kernel = kernelRef;
-  const ConstVec3ArrayView xb = particles_.positions();
-  const auto vb = particles_.velocities();
-  const auto nb = particles_.normals();
-  const auto Vb = particles_.volumes();
+  const ConstVec3ArrayView xb = walls.x;
+  const auto vb = walls.velocity, ab = walls.acceleration;
+  const auto nb = walls.normal;
+  const auto Vb = walls.volume;
   const Real eta = in.viscosity, etaW = in.wallFriction;
   forEachParticle(policy, in.x.size(), [&](Index i) {
-    if (neighbors_[i].empty()) return;
+    if (neighbors[i].empty()) return;
     const Vec3 xi = in.x[i], ui = in.u[i];
     const Real pi = in.p[i], rhoi = in.rho[i], rhoMi = in.rhoM[i];
     // The pressure and the point it is carried to the samples from (see the header).
@@ -86,13 +107,15 @@ void ParticleWalls::addForcesWith(const ExecutionPolicy& policy, const CubicSpli
       xBase = xi + laneSum(sx, sy, sz) / sumW;
     }
     Real fx[kLanes] = {}, fy[kLanes] = {}, fz[kLanes] = {};
-    forEachNeighborLane(neighbors_, i, [&](int t, Index b, Real w) {
+    forEachNeighborLane(neighbors, i, [&](int t, Index b, Real w) {
       const Vec3 x_ib = xi - xb[b];
       const Real r2 = squaredNorm(x_ib);
       const Real g = kernel.gradFactor(std::sqrt(r2));
       // Eq. 13 against the sample, per unit volume of i: - V_b (p_i + p_b) grad W_ib, with p_b
-      // carried from the base along the hydrostatic gradient (static walls: a_b = 0).
-      const Real pb = std::max(Real(0), pBase + rhoi * dot(in.gravity, xb[b] - xBase));
+      // carried from the base along the wall's momentum balance rho (g - a_b).
+      Vec3 gb = in.gravity;
+      if constexpr (Moving) gb -= ab[b];
+      const Real pb = std::max(Real(0), pBase + rhoi * dot(gb, xb[b] - xBase));
       Real s = -Vb[b] * (pi + pb);
       // Eq. 14 against the sample with rho_j = rho_i and m_j = rho_m,i V_b, times rho_i for
       // "per unit volume": free slip (eta, normal relative velocity) and friction (eta_w).
@@ -112,9 +135,8 @@ void ParticleWalls::addForcesWith(const ExecutionPolicy& policy, const CubicSpli
 }
 
 std::size_t ParticleWalls::allocatedBytes() const {
-  return neighbors_.allocatedBytes() + particles_.size() * (4 * sizeof(Real) + sizeof(Vec3)) +
-         particles_.velocities().size() * sizeof(Vec3) + particles_.cellsNearWalls().size() +
-         particles_.cellStart().size() * sizeof(Index);
+  return neighbors_.allocatedBytes() + particles_.size() * (7 * sizeof(Real)) + particles_.cellsNearWalls().size() +
+         particles_.cellStart().size() * sizeof(Index) + movingNeighbors_.allocatedBytes() + moving_.allocatedBytes();
 }
 
 }  // namespace mixsph

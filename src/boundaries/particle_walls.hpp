@@ -12,7 +12,8 @@
 //  - Extrapolated (the default): the fluid's pressure around i, p~_i = sum_j p_j W_ij /
 //    sum_j W_ij at the centre x~_i = sum_j x_j W_ij / sum_j W_ij (j over fluid neighbours and i
 //    itself), carried to the sample with the wall's momentum balance dp/dx = rho (g - a_wall):
-//    p_b = max(0, p~_i + rho_i (g - a_b) . (x_b - x~_i)). This is the wall condition of Adami,
+//    p_b = max(0, p~_i + rho_i (g - a_b) . (x_b - x~_i)), a_b the sample's acceleration (0 for
+//    a static wall). This is the wall condition of Adami,
 //    Hu & Adams (2012), evaluated around the fluid particle rather than around the sample, as
 //    Band et al. (2018) do for their MLS pressure boundaries (here at zeroth order plus the
 //    hydrostatic term). A particle's own pressure enters its wall force with the weight of its
@@ -23,10 +24,15 @@
 //    rho_i g . (x_b - x_i)) (Akinci et al. 2012's mirroring; mixsph's first wall model), for
 //    comparison.
 //
+// Moving walls (moving_walls.hpp) are a second set of samples with velocities v_b, which the
+// viscous terms take relative velocities to, and accelerations a_b; they are placed and sorted
+// again every step, the static set never.
+//
 // Boundary particles carry no phases: there is no phase flux to a wall.
 
 #include "boundaries/boundary_model.hpp"
 #include "boundaries/boundary_particles.hpp"
+#include "boundaries/moving_walls.hpp"
 #include "neighbors/neighbor_list.hpp"
 
 namespace mixsph {
@@ -35,11 +41,14 @@ enum class WallPressure { Extrapolated, Mirrored };
 
 class ParticleWalls final : public BoundaryModel {
  public:
-  explicit ParticleWalls(BoundaryParticles particles, WallPressure pressure = WallPressure::Extrapolated)
-      : particles_(std::move(particles)), pressure_(pressure) {}
+  explicit ParticleWalls(BoundaryParticles particles, WallPressure pressure = WallPressure::Extrapolated,
+                         MovingWalls moving = {})
+      : particles_(std::move(particles)), moving_(std::move(moving)), pressure_(pressure) {}
 
   void prepare(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
                Real spacing) override;
+  void moveTo(const ExecutionPolicy& policy, const UniformGrid& grid, double t) override;
+  bool moves() const override { return !moving_.empty(); }
   void findNeighbors(const ExecutionPolicy& policy, const UniformGrid& grid, const CubicSplineKernel& kernel,
                      ConstVec3ArrayView x, std::span<const Index> fluidCellStart) override;
   void addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, ConstVec3ArrayView x,
@@ -47,21 +56,26 @@ class ParticleWalls final : public BoundaryModel {
   void addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
                  std::span<Vec3> f) const override;
 
-  Index particleCount() const override { return particles_.size(); }
+  Index particleCount() const override { return particles_.size() + moving_.size(); }
   ConstVec3ArrayView particlePositions() const override { return particles_.positions(); }
   std::size_t allocatedBytes() const override;
   const BoundaryParticles& particles() const { return particles_; }
   const NeighborList& neighbors() const { return neighbors_; }
+  const MovingWalls& moving() const { return moving_; }
   WallPressure pressure() const { return pressure_; }
 
  private:
+  void addForcesOf(const WallSampleView& walls, const NeighborList& neighbors, const ExecutionPolicy& policy,
+                   const CubicSplineKernel& kernel, const ForceInputs& in, std::span<Vec3> f) const;
   template <bool Extrapolated, bool Moving, bool Friction>
-  void addForcesWith(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
-                     std::span<Vec3> f) const;
+  void addForcesWith(const WallSampleView& walls, const NeighborList& neighbors, const ExecutionPolicy& policy,
+                     const CubicSplineKernel& kernel, const ForceInputs& in, std::span<Vec3> f) const;
 
   BoundaryParticles particles_;
+  MovingWalls moving_;
   WallPressure pressure_;
-  NeighborList neighbors_;  // fluid particle -> boundary particles within h
+  NeighborList neighbors_;        // fluid particle -> static boundary particles within h
+  NeighborList movingNeighbors_;  // fluid particle -> moving boundary particles within h
 };
 
 }  // namespace mixsph

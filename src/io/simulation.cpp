@@ -17,6 +17,7 @@ Simulation::Simulation(Scene scene, std::string source, ExecutionPolicy policy)
     : scene_(std::move(scene)), source_(std::move(source)) {
   solver_ = makeSolver(scene_, source_, policy);
   volume0_ = diagnose(*solver_).volume;
+  energyInput_ = solver_->walls().moves();
 }
 
 std::uint64_t Simulation::totalSteps(const RunLimits& limits) const {

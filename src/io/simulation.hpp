@@ -63,8 +63,8 @@ class Simulation {
   schema::Json summary(const RunResult& result) const;
 
   // Whether something puts energy into the fluid (inflow, moving walls), so that its total energy
-  // may rightly grow and run() does not warn when it does. False until scenes can have inflow
-  // or moving walls.
+  // may rightly grow and run() does not warn when it does: set for scenes with moving walls or
+  // emitters.
   bool energyInput() const { return energyInput_; }
   void setEnergyInput(bool on) { energyInput_ = on; }
 

@@ -115,6 +115,7 @@ void MixtureSolver::sortAndFindNeighbors() {
   // that coincides with the domain's face may cross that face by a fraction of s.
   const double h = params_.supportRadius();
   const Box keep{params_.domain.lo - Vec3d(h, h, h), params_.domain.hi + Vec3d(h, h, h)};
+  walls_->moveTo(policy_, grid_, time());  // moving walls at t^n
   sort_.sort(policy_, grid_, keep, std::as_const(store_).get(fields_.x));
   removed_ += sort_.removedCount();
   store_.permute(policy_, sort_.order());

@@ -77,6 +77,28 @@ enum class WallSide {
   Outside,  // the shape is solid: an obstacle, or a vessel's wall (a revolution with a thickness)
 };
 
+// A pose of a moving wall at a time: a translation and a rotation about the motion's pivot.
+struct KeyframeSpec {
+  double time = 0;  // s
+  Vec3d translate;  // m
+  RotationSpec rotate;
+};
+
+enum class MotionType { None, Keyframes, Periodic };
+enum class Interpolation { Linear, Smooth };
+
+// A wall's prescribed rigid motion (boundaries/wall_motion.hpp), on top of its placement.
+struct MotionSpec {
+  MotionType type = MotionType::None;
+  std::vector<KeyframeSpec> keyframes;
+  Interpolation interpolation = Interpolation::Smooth;
+  Vec3d amplitude;        // periodic translation amplitude (m)
+  double frequency = 0;   // of the translation (Hz)
+  Vec3d axis{0, 1, 0};    // periodic rotation axis
+  double angularSpeed = 0;  // deg/s
+  Vec3d pivot;            // centre of the rotations (m)
+};
+
 // A wall sampled with boundary particles: a box tank or solid box, or a shape.
 struct WallSpec : ShapeSpec {
   std::string type = "tank";
@@ -84,6 +106,7 @@ struct WallSpec : ShapeSpec {
   std::vector<std::string> open{"+y"};  // container faces left open (tank only)
   int layers = 2;                       // boundary particle layers (a second layer stops splashes)
   WallSide side = WallSide::Inside;     // shapes only
+  MotionSpec motion;
 
   // A box (`tank`, `solid_box`: min, max, sampled on the lattice) rather than a shape.
   bool isBox() const { return type == "tank" || type == "solid_box"; }

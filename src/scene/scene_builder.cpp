@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <memory>
+#include <numbers>
 
 #include "boundaries/particle_walls.hpp"
 #include "boundaries/wall_sampling.hpp"
@@ -140,6 +141,14 @@ SampledScene sampleScene(const Scene& scene, const std::string& where) {
       samples.normal = std::move(shell.normal);
       samples.volume = std::move(shell.volume);
     }
+    if (wall.motion.type != MotionType::None) {
+      // A moving wall starts where its motion has it at t = 0.
+      const RigidState start = wallMotion(wall.motion).state(0);
+      for (std::size_t b = 0; b < samples.x.size(); ++b) {
+        samples.x[b] = Vec3(start.position(Vec3d(samples.x[b])));
+        samples.normal[b] = Vec3(start.direction(Vec3d(samples.normal[b])));
+      }
+    }
     s.walls.append(samples);
     s.wallOf.insert(s.wallOf.end(), samples.x.size(), Index(w));
   }
@@ -183,17 +192,47 @@ SampledScene sampleScene(const Scene& scene, const std::string& where) {
   return s;
 }
 
+RigidMotion wallMotion(const MotionSpec& spec) {
+  constexpr double degree = std::numbers::pi / 180;
+  auto unit = [](const Vec3d& v) { return dot(v, v) > 0 ? v / norm(v) : Vec3d(0, 1, 0); };
+  switch (spec.type) {
+    case MotionType::None:
+      break;
+    case MotionType::Keyframes: {
+      std::vector<MotionKeyframe> keys;
+      for (const KeyframeSpec& k : spec.keyframes)
+        keys.push_back({k.time, k.translate, unit(k.rotate.axis) * (k.rotate.degrees * degree)});
+      return RigidMotion::keyframed(std::move(keys), spec.interpolation == Interpolation::Smooth, spec.pivot);
+    }
+    case MotionType::Periodic:
+      return RigidMotion::periodic(spec.amplitude, spec.frequency, unit(spec.axis), spec.angularSpeed * degree,
+                                   spec.pivot);
+  }
+  return {};
+}
+
 std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string& where, ExecutionPolicy policy) {
   SampledScene s = sampleScene(scene, where);
-  std::unique_ptr<BoundaryModel> walls;
-  switch (scene.solver.boundary) {
-    case BoundaryMethod::Extrapolated:
-      walls = std::make_unique<ParticleWalls>(BoundaryParticles(std::move(s.walls)), WallPressure::Extrapolated);
-      break;
-    case BoundaryMethod::Mirrored:
-      walls = std::make_unique<ParticleWalls>(BoundaryParticles(std::move(s.walls)), WallPressure::Mirrored);
-      break;
+  // Static walls in one set, sorted once; each moving wall's samples with its motion.
+  WallSamples fixed;
+  MovingWalls moving;
+  for (std::size_t w = 0, b = 0; w < scene.walls.size(); ++w) {
+    WallSamples own;
+    for (; b < s.wallOf.size() && s.wallOf[b] == w; ++b) {
+      own.x.push_back(s.walls.x[b]);
+      own.normal.push_back(s.walls.normal[b]);
+      own.volume.push_back(s.walls.volume[b]);
+    }
+    if (scene.walls[w].motion.type == MotionType::None)
+      fixed.append(own);
+    else
+      moving.add(std::move(own), wallMotion(scene.walls[w].motion));
   }
+  s.walls = WallSamples{};
+  const WallPressure pressure =
+      scene.solver.boundary == BoundaryMethod::Mirrored ? WallPressure::Mirrored : WallPressure::Extrapolated;
+  std::unique_ptr<BoundaryModel> walls =
+      std::make_unique<ParticleWalls>(BoundaryParticles(std::move(fixed)), pressure, std::move(moving));
   return std::make_unique<MixtureSolver>(scene.solver, PhaseTable(scene.phases), std::move(s.fluid), std::move(walls),
                                          policy);
 }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "boundaries/boundary_particles.hpp"
+#include "boundaries/wall_motion.hpp"
 #include "mixture/mixture_solver.hpp"
 #include "scene/scene.hpp"
 
@@ -16,6 +17,9 @@ struct SampledScene {
   WallSamples walls;
   std::vector<Index> wallOf;  // which walls[] entry each wall sample belongs to
 };
+
+// The motion a wall's `motion` describes.
+RigidMotion wallMotion(const MotionSpec& spec);
 
 // Samples fluid and walls; throws InputError if a fluid block holds no particle or fluid
 // particles sit inside a wall (closer than s/2 to a boundary particle).

@@ -116,6 +116,23 @@ void validateRelations(Scene& s) {
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
     const WallSpec& wall = s.walls[w];
     const std::string p = schema::elementPath("walls", w);
+    const MotionSpec& m = wall.motion;
+    if (m.type == MotionType::Keyframes) {
+      check(!m.keyframes.empty(), p + ".motion.keyframes", "a keyframed motion needs at least one keyframe");
+      for (std::size_t k = 0; k < m.keyframes.size(); ++k) {
+        const std::string kp = schema::elementPath(p + ".motion.keyframes", k);
+        check(k == 0 || m.keyframes[k].time > m.keyframes[k - 1].time, kp + ".time",
+              "keyframes out of time order: " + schema::dump(Json(m.keyframes[k].time)) + " s is not after the " +
+                  schema::dump(Json(m.keyframes[k - 1].time)) + " s of the keyframe before");
+        check(m.keyframes[k].rotate.degrees == 0 || dot(m.keyframes[k].rotate.axis, m.keyframes[k].rotate.axis) > 0,
+              kp + ".rotate.axis", "must not be zero");
+      }
+    }
+    if (m.type == MotionType::Periodic) {
+      check(m.angularSpeed == 0 || dot(m.axis, m.axis) > 0, p + ".motion.axis", "must not be zero");
+      check(m.angularSpeed != 0 || (m.frequency > 0 && dot(m.amplitude, m.amplitude) > 0), p + ".motion",
+            "a periodic motion needs an `amplitude` and a `frequency`, or an `angular_speed`");
+    }
     if (!wall.isBox()) continue;  // shapes: as they are built
     for (int d = 0; d < 3; ++d) check(wall.min[d] < wall.max[d], p, "min must be below max on every axis");
     for (std::size_t f = 0; f < wall.open.size(); ++f)

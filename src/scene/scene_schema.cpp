@@ -219,6 +219,34 @@ Object<Scene> buildSceneSchema() {
     return o;
   };
 
+  Object<RotationSpec> keyRotation("a rotation about the motion's pivot");
+  keyRotation.vector3("axis", &RotationSpec::axis, {.doc = "Axis (any length but zero)."})
+      .number("degrees", &RotationSpec::degrees, {.unit = "deg", .doc = "Angle, right-handed about the axis."});
+  Object<KeyframeSpec> keyframe("a pose of a moving wall");
+  keyframe.number("time", &KeyframeSpec::time, {.unit = "s", .doc = "When the wall has this pose.", .required = true})
+      .vector3("translate", &KeyframeSpec::translate, {.unit = "m", .doc = "Translation from the wall's placement."})
+      .object("rotate", &KeyframeSpec::rotate, keyRotation,
+              {.doc = "Rotation about `pivot`, before the translation (interpolated as a rotation vector: exact for "
+                      "keyframes about one axis)."});
+  Object<MotionSpec> motion("a wall's prescribed rigid motion");
+  motion
+      .choice("type", &MotionSpec::type,
+              {{"none", MotionType::None}, {"keyframes", MotionType::Keyframes}, {"periodic", MotionType::Periodic}},
+              {.doc = "`keyframes`: poses at times, interpolated; `periodic`: a translation A sin(2 pi f t) and a "
+                      "rotation at a constant angular speed; `none`: the wall stands still."})
+      .list("keyframes", &MotionSpec::keyframes, keyframe,
+            {.doc = "Keyframes, in increasing time; before the first and after the last the wall holds their pose."})
+      .choice("interpolation", &MotionSpec::interpolation,
+              {{"linear", Interpolation::Linear}, {"smooth", Interpolation::Smooth}},
+              {.doc = "Between keyframes: `linear` (the velocity jumps at each keyframe) or `smooth` (a C1 cubic, "
+                      "Catmull-Rom, starting and ending at rest)."})
+      .vector3("amplitude", &MotionSpec::amplitude, {.unit = "m", .doc = "Periodic: translation amplitude A."})
+      .number("frequency", &MotionSpec::frequency, {.unit = "Hz", .doc = "Periodic: frequency f of the translation.", .min = 0})
+      .vector3("axis", &MotionSpec::axis, {.doc = "Periodic: rotation axis through `pivot` (any length but zero)."})
+      .number("angular_speed", &MotionSpec::angularSpeed,
+              {.unit = "deg/s", .doc = "Periodic: angular speed of the rotation, right-handed about `axis`."})
+      .vector3("pivot", &MotionSpec::pivot, {.unit = "m", .doc = "The point the rotations turn about."});
+
   Object<WallSpec> tank("a container: a hollow box holding fluid inside");
   tank.vector3("min", &WallSpec::min, {.unit = "m", .doc = "Lower corner of the inside.", .required = true})
       .vector3("max", &WallSpec::max, {.unit = "m", .doc = "Upper corner of the inside.", .required = true})
@@ -229,6 +257,11 @@ Object<Scene> buildSceneSchema() {
   solid.vector3("min", &WallSpec::min, {.unit = "m", .doc = "Lower corner.", .required = true})
       .vector3("max", &WallSpec::max, {.unit = "m", .doc = "Upper corner.", .required = true})
       .integer("layers", &WallSpec::layers, {.doc = "Layers of boundary particles.", .min = 1, .max = 4});
+  const TextSpec motionDoc{.doc = "A prescribed rigid motion: the wall's particles move, and their velocity enters the "
+                                  "pressure and viscous terms, so the wall pushes and (with `wall_viscosity`) drags "
+                                  "fluid."};
+  tank.object("motion", &WallSpec::motion, motion, motionDoc);
+  solid.object("motion", &WallSpec::motion, motion, motionDoc);
 
   auto wallShape = [&](const std::string& type, const std::string& title) {
     Object<WallSpec> o(title);
@@ -237,7 +270,8 @@ Object<Scene> buildSceneSchema() {
              {.doc = "`inside`: the shape is the fluid's cavity, a container (the wall is a shell around it); "
                      "`outside`: the shape is solid, an obstacle or a vessel's wall (a revolution with a thickness).",
               .required = true})
-        .integer("layers", &WallSpec::layers, {.doc = "Layers of boundary particles.", .min = 1, .max = 4});
+        .integer("layers", &WallSpec::layers, {.doc = "Layers of boundary particles.", .min = 1, .max = 4})
+        .object("motion", &WallSpec::motion, motion, motionDoc);
     return o;
   };
 
