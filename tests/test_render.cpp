@@ -1,10 +1,13 @@
 // The preview renderer: which sphere lands on which pixel and in which colour, that the
-// thread count does not change the image, the PNG files, and `mixsph render` as a user runs it.
+// thread count does not change the image, shaped walls as glass and moving walls at their
+// frame's pose, the PNG files, and `mixsph render` as a user runs it.
 
 #include <gtest/gtest.h>
 #include <png.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -119,7 +122,7 @@ TEST(Render, NearerSphereHidesTheOneBehindItInEitherOrder) {
 
 TEST(Render, ImageDoesNotDependOnTheThreadCount) {
   RenderScene scene = cubeScene({kRed, kGreen, {0.2, 0.3, 0.9}}, 0.01);
-  scene.walls = {Box{{0, 0, 0}, {1, 1, 1}}, Box{{0.4, 0, 0.4}, {0.6, 0.3, 0.6}}};
+  scene.boxWalls = {{Box{{0, 0, 0}, {1, 1, 1}}}, {Box{{0.4, 0, 0.4}, {0.6, 0.3, 0.6}}}};
   std::mt19937 random(7);
   std::uniform_real_distribution<float> unit(0, 1);
   FrameData frame;
@@ -128,6 +131,8 @@ TEST(Render, ImageDoesNotDependOnTheThreadCount) {
     frame.x.push_back({unit(random), 0.4f * unit(random), unit(random)});
     for (int k = 0; k < 3; ++k) frame.alpha.push_back(unit(random));
   }
+  scene.shapedWalls.resize(1);
+  for (int i = 0; i < 3000; ++i) scene.shapedWalls[0].x.push_back({unit(random), unit(random), unit(random)});
   RenderSettings settings = smallImage(1);
   settings.width = 333;  // tiles cut at the right and bottom edges
   settings.height = 201;
@@ -208,6 +213,181 @@ TEST(Render, TruncatedPlyIsAnInputErrorNamingTheFile) {
   const FrameData frame = decodePlyFrame(header + std::string(32, '\0'), "f.ply");
   EXPECT_EQ(frame.size(), 2u);
   EXPECT_EQ(frame.phases, 1u);
+}
+
+// Shaped walls drawn as glass, moving walls at their frame's pose.
+namespace {
+
+// A glass (a floor and a bowl widening upwards, 2 spacings of wall) holding a frustum of red
+// fluid 0.06 m deep, at s = 0.005 m (tests/test_scene_shapes.cpp).
+const char* kGlassScene = R"({
+  "name": "glass",
+  "phases": [ {"name": "red", "density": 1000, "color": [1, 0, 0]},
+              {"name": "green", "density": 1000, "color": [0, 1, 0]} ],
+  "particles": {"spacing": 0.005},
+  "domain": {"min": [0, 0, 0], "max": [0.12, 0.16, 0.12]},
+  "fluid": [ {"type": "revolution", "profile": [{"r": 0, "h": 0}, {"r": 0.03, "h": 0}, {"r": 0.035, "h": 0.06}],
+              "translate": [0.06, 0.02, 0.06], "fractions": [1, 0]} ],
+  "walls": [ {"type": "revolution", "side": "outside", "thickness": 0.01,
+              "profile": [{"r": 0, "h": 0}, {"r": 0.03, "h": 0}, {"r": 0.035, "h": 0.06}, {"r": 0.045, "h": 0.12}],
+              "translate": [0.06, 0.02, 0.06]} ]
+})";
+
+// A ball and a paddle in the unit cube (and fluid in a corner), both carried from x - 0.2 at
+// t = 0 to x + 0.2 at t = 1, 25 frames later.
+const char* kMovingScene = R"({
+  "name": "moving",
+  "phases": [ {"name": "a", "density": 1000}, {"name": "b", "density": 1000} ],
+  "particles": {"spacing": 0.02},
+  "time": {"frame_rate": 25},
+  "domain": {"min": [0, 0, 0], "max": [1, 1, 1]},
+  "fluid": [ {"type": "box", "min": [0.9, 0, 0], "max": [1, 0.1, 0.1], "fractions": [1, 0]} ],
+  "walls": [ {"type": "sphere", "side": "outside", "center": [0.5, 0.3, 0.5], "radius": 0.08,
+              "motion": {"type": "keyframes", "interpolation": "linear",
+                         "keyframes": [{"time": 0, "translate": [-0.2, 0, 0]}, {"time": 1, "translate": [0.2, 0, 0]}]}},
+             {"type": "solid_box", "min": [0.45, 0.7, 0.45], "max": [0.55, 0.8, 0.55],
+              "motion": {"type": "keyframes", "interpolation": "linear",
+                         "keyframes": [{"time": 0, "translate": [-0.2, 0, 0]}, {"time": 1, "translate": [0.2, 0, 0]}]}} ]
+})";
+
+// The scene's fluid as it starts, as a frame.
+FrameData initialFluid(const Scene& scene) {
+  const SampledScene sampled = sampleScene(scene, "test scene");
+  FrameData frame;
+  frame.phases = Index(scene.phases.size());
+  for (const Vec3& x : sampled.fluid.x) frame.x.push_back(Vec3f(x));
+  frame.alpha.assign(sampled.fluid.alpha.begin(), sampled.fluid.alpha.end());
+  return frame;
+}
+
+// The pixel the world point p lands on.
+std::pair<int, int> pixelOf(const RenderScene& scene, const RenderSettings& settings, const Vec3d& p) {
+  const CameraView view(cameraFor(scene, settings), settings.width, settings.height);
+  const Vec3d c = view.toCamera(p);
+  return {int(view.pixelX(c)), int(view.pixelY(c))};
+}
+
+// The darkest channel sum among the 3x3 pixels about (x, y).
+int darkestAround(const Image& image, std::pair<int, int> at) {
+  int darkest = 3 * 255;
+  for (int y = at.second - 1; y <= at.second + 1; ++y)
+    for (int x = at.first - 1; x <= at.first + 1; ++x) {
+      const Pixel p = image.at(x, y);
+      darkest = std::min(darkest, p[0] + p[1] + p[2]);
+    }
+  return darkest;
+}
+
+double distance(const Pixel& p, const Vec3d& color) {
+  return std::hypot(p[0] - 255 * color.x, p[1] - 255 * color.y, p[2] - 255 * color.z);
+}
+
+}  // namespace
+
+TEST(RenderGlass, GlassInFrontOfFluidTintsItAndGlassBehindIsHidden) {
+  RenderScene scene = cubeScene({kRed}, 0.1);
+  const RenderSettings settings = smallImage();
+  const FrameData ball = particles(1, {{0.5f, 0.5f, 0.5f}}, {1.0f});
+  const Pixel plain = centre(renderFrame(ball, scene, settings));
+  scene.shapedWalls = {{{towardsEye(scene, settings, -0.3)}}};
+  EXPECT_EQ(centre(renderFrame(ball, scene, settings)), plain);
+  scene.shapedWalls = {{{towardsEye(scene, settings, 0.3)}}};
+  const Pixel tinted = centre(renderFrame(ball, scene, settings));
+  EXPECT_GT(tinted[1], plain[1] + 10);   // towards the grey glass
+  EXPECT_GT(tinted[0], tinted[1] + 80);  // still the red ball
+}
+
+TEST(RenderGlass, AGlassOfRevolutionShowsItsWallsAndTheColouredFluidInside) {
+  const Scene spec = test::sceneFromJson(kGlassScene);
+  const RenderScene scene = renderSceneOf(spec);
+  ASSERT_EQ(scene.shapedWalls.size(), 1u);
+  EXPECT_TRUE(scene.warnings.empty());
+  RenderScene noGlass = scene;
+  noGlass.shapedWalls.clear();
+  RenderSettings settings = smallImage();
+  settings.width = 320;
+  settings.height = 240;
+  const FrameData fluid = initialFluid(spec), none = particles(2, {}, {});
+
+  // The glass alone: every pixel it touches between the background and the glass colour, those
+  // along its outline at least half way to the glass colour, the domain's corners untouched.
+  const Image glass = renderFrame(none, scene, settings);
+  const Pixel bg = background(settings);
+  const double bgToGlass = distance(bg, settings.glassColor);
+  int covered = 0, dense = 0;
+  for (int y = 0; y < settings.height; ++y)
+    for (int x = 0; x < settings.width; ++x) {
+      const Pixel p = glass.at(x, y);
+      if (p == bg) continue;
+      ++covered;
+      EXPECT_LE(distance(p, settings.glassColor), bgToGlass + 1) << x << "," << y;
+      if (distance(p, settings.glassColor) < 0.5 * bgToGlass) ++dense;
+    }
+  EXPECT_GT(covered, settings.width * settings.height / 20);
+  EXPECT_GT(dense, 50);
+  for (const Vec3d& outside : {Vec3d(0, 0, 0.12), Vec3d(0.12, 0, 0.12), Vec3d(0, 0.16, 0), Vec3d(0.12, 0.16, 0)}) {
+    const auto [x, y] = pixelOf(scene, settings, outside);
+    EXPECT_EQ(glass.at(x, y), bg) << x << "," << y;
+  }
+  // The side of the glass above the fluid, on the image's left: where the bowl's outer
+  // surface (r = 0.045 + 0.01 at the top) stands side on to the camera.
+  const auto [sideX, sideY] = pixelOf(scene, settings, {0.06 - 0.048, 0.02 + 0.1, 0.06});
+  int side = 3 * 255;
+  for (int x = sideX - 6; x <= sideX + 6; ++x) {
+    const Pixel p = glass.at(x, sideY);
+    side = std::min(side, p[0] + p[1] + p[2]);
+  }
+  EXPECT_LT(side, bg[0] + bg[1] + bg[2] - 60);
+
+  // With the fluid: red through the glass, a little greyed by it.
+  const Image full = renderFrame(fluid, scene, settings), bare = renderFrame(fluid, noGlass, settings);
+  const auto [cx, cy] = pixelOf(scene, settings, {0.06, 0.05, 0.06});
+  const Pixel through = full.at(cx, cy), plain = bare.at(cx, cy);
+  EXPECT_GT(plain[0], plain[1] + 60);
+  EXPECT_GT(through[0], through[1] + 40);  // the fluid shows
+  EXPECT_GT(through[1], plain[1] + 5);     // behind the glass's front wall
+  EXPECT_EQ(full.at(0, 0), bg);
+}
+
+TEST(RenderGlass, MovingWallsAreDrawnAtTheirPoseAtTheFrameTime) {
+  const RenderScene scene = renderSceneOf(test::sceneFromJson(kMovingScene));
+  ASSERT_EQ(scene.shapedWalls.size(), 1u);
+  ASSERT_EQ(scene.boxWalls.size(), 1u);
+  const RenderSettings settings = smallImage();
+  const FrameData none = particles(2, {}, {});
+  const double start = scene.frameTime(0), end = scene.frameTime(25);
+  EXPECT_DOUBLE_EQ(end, 1.0);
+  const Image first = renderFrame(none, scene, settings, start), last = renderFrame(none, scene, settings, end);
+  const Pixel bg = background(settings);
+  const int bgSum = bg[0] + bg[1] + bg[2];
+
+  // The ball's centre: glass at x = 0.3 in the first frame, at 0.7 in the last.
+  for (const auto& [x, atStart] : {std::pair{0.3, true}, {0.7, false}}) {
+    const auto at = pixelOf(scene, settings, {x, 0.3, 0.5});
+    EXPECT_EQ(first.at(at.first, at.second) != bg, atStart) << "ball at x = " << x << ", first frame";
+    EXPECT_EQ(last.at(at.first, at.second) != bg, !atStart) << "ball at x = " << x << ", last frame";
+  }
+  // A front corner of the paddle: an outline's end there in one frame, nothing in the other.
+  for (const auto& [x, atStart] : {std::pair{0.25, true}, {0.65, false}}) {
+    const auto at = pixelOf(scene, settings, {x, 0.8, 0.55});
+    EXPECT_EQ(darkestAround(first, at) < bgSum - 150, atStart) << "paddle corner at x = " << x << ", first frame";
+    EXPECT_EQ(darkestAround(last, at) < bgSum - 150, !atStart) << "paddle corner at x = " << x << ", last frame";
+  }
+}
+
+TEST(RenderGlass, AWallThatCannotBeBuiltIsLeftOutWithAWarningNamingIt) {
+  Scene spec = test::sceneFromJson(kMovingScene);
+  WallSpec mesh;
+  mesh.type = "mesh";
+  mesh.file = "/nonexistent/bunny.obj";
+  spec.walls.push_back(mesh);
+  const RenderScene scene = renderSceneOf(spec, "run/scene.json");
+  EXPECT_EQ(scene.shapedWalls.size(), 1u);  // the ball
+  EXPECT_EQ(scene.boxWalls.size(), 1u);
+  ASSERT_EQ(scene.warnings.size(), 1u);
+  EXPECT_NE(scene.warnings[0].find("run/scene.json: walls[2]"), std::string::npos) << scene.warnings[0];
+  EXPECT_NE(scene.warnings[0].find("/nonexistent/bunny.obj"), std::string::npos) << scene.warnings[0];
+  EXPECT_EQ(scene.warnings[0].find("walls[0]"), std::string::npos) << scene.warnings[0];
 }
 
 // The program, on the frames of a small run.

@@ -2,13 +2,16 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "scene/scene_builder.hpp"
 #include "scene/scene_loader.hpp"
+#include "scene/schema.hpp"
 
 namespace fs = std::filesystem;
 
@@ -16,13 +19,53 @@ namespace mixsph {
 
 static_assert(std::endian::native == std::endian::little, "the PLY reader assumes a little-endian machine");
 
-RenderScene renderSceneOf(const Scene& scene) {
+namespace {
+
+// What an error says without the place it names first (the one-wall scene's walls[0]).
+std::string reasonOf(const std::exception& e) {
+  const std::string what = e.what();
+  const auto* input = dynamic_cast<const InputError*>(&e);
+  if (input && !input->where().empty() && what.rfind(input->where() + ": ", 0) == 0)
+    return what.substr(input->where().size() + 2);
+  return what;
+}
+
+// The layer of boundary particles of a shaped wall nearest its fluid, where the scene places
+// the shape: sampled as the solver samples it (scene_builder.hpp), alone in a scene of nothing
+// else, so that one wall failing leaves the others, and without its motion.
+std::vector<Vec3T<float>> shellOf(const Scene& scene, const WallSpec& wall) {
+  Scene alone;
+  alone.solver = scene.solver;
+  alone.domain = scene.domain;
+  alone.walls = {wall};
+  alone.walls[0].layers = 1;
+  alone.walls[0].motion = MotionSpec{};
+  const SampledScene sampled = sampleScene(alone, "");
+  return {sampled.walls.x.begin(), sampled.walls.x.end()};
+}
+
+}  // namespace
+
+RenderScene renderSceneOf(const Scene& scene, const std::string& where) {
   RenderScene r;
   r.particleRadius = 0.5 * scene.solver.spacing;
   for (const Phase& p : scene.phases) r.phaseColors.push_back(p.color);
   r.domain = scene.domain;
-  for (const WallSpec& w : scene.walls)
-    if (w.isBox()) r.walls.push_back(Box{w.min, w.max});  // shapes: not outlined
+  for (std::size_t w = 0; w < scene.walls.size(); ++w) {
+    const WallSpec& wall = scene.walls[w];
+    const RigidMotion motion = wallMotion(wall.motion);
+    if (wall.isBox()) {
+      r.boxWalls.push_back({Box{wall.min, wall.max}, motion});
+      continue;
+    }
+    // A preview is worth more than a wall: one that cannot be built is left out, not fatal.
+    try {
+      r.shapedWalls.push_back({shellOf(scene, wall), motion});
+    } catch (const std::exception& e) {
+      r.warnings.push_back(where + ": " + schema::elementPath("walls", w) + " (" + wall.type +
+                           "): not drawn: " + reasonOf(e));
+    }
+  }
   r.frameRate = scene.time.frameRate;
   return r;
 }
@@ -31,7 +74,9 @@ RenderScene loadRenderScene(const std::string& runDir) {
   const fs::path file = fs::path(runDir) / "scene.json";
   if (!fs::is_regular_file(file))
     throw InputError(file.string(), "not found (expected the output folder of `mixsph run`)");
-  return renderSceneOf(loadScene(file.string()));
+  RenderScene scene = renderSceneOf(loadScene(file.string()), file.string());
+  for (const std::string& line : scene.warnings) std::fprintf(stderr, "mixsph: warning: %s\n", line.c_str());
+  return scene;
 }
 
 std::vector<FrameFile> listFrames(const std::string& runDir) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace mixsph {
@@ -16,6 +17,9 @@ constexpr Index kNone = ~Index(0);
 // Lighting, in camera space (x right, y up, z into the image): a light above-left of the
 // viewer, so the side of a sphere facing the camera is lit and its upper left brightest.
 constexpr float kAmbient = 0.35f, kDiffuse = 0.65f, kSpecular = 0.25f, kShininess = 40.0f;
+// Radius of a glass splat, in particle spacings: wide enough that the bumps of a layer (about
+// s apart) merge into an even sheet, narrow enough that a wall's outline stays sharp.
+constexpr double kGlassBump = 0.85;
 
 Vec3f lightDirection() {
   const Vec3f l{-0.35f, 0.55f, -0.75f};
@@ -25,7 +29,7 @@ Vec3f lightDirection() {
 // A particle as the tiles see it.
 struct Splat {
   Vec3f c;                             // centre in camera space
-  Vec3f color;                         // blended phase colour
+  Vec3f color;                         // blended phase colour (fluid particles)
   int x0 = 1, y0 = 1, x1 = 0, y1 = 0;  // inclusive pixel range it may cover; empty off screen
 };
 
@@ -62,12 +66,16 @@ Vec3f blendedColor(const float* alpha, Index K, const RenderScene& scene) {
   return weight > 1e-6 ? Vec3f(sum / weight) : Vec3f(0.5f, 0.5f, 0.5f);
 }
 
-// The 12 edges of every wall box, clipped to the space in front of the eye.
-std::vector<Segment> wallSegments(const RenderScene& scene, const CameraView& view, double zNear) {
+// The 12 edges of every wall box at its pose at `time`, clipped to the space in front of the
+// eye.
+std::vector<Segment> wallSegments(const RenderScene& scene, const CameraView& view, double zNear, double time) {
   std::vector<Segment> segments;
-  for (const Box& box : scene.walls) {
+  for (const BoxWall& wall : scene.boxWalls) {
+    const RigidState pose = wall.motion.state(time);
+    const Box& box = wall.box;
     auto corner = [&](int c) {
-      return view.toCamera({c & 1 ? box.hi.x : box.lo.x, c & 2 ? box.hi.y : box.lo.y, c & 4 ? box.hi.z : box.lo.z});
+      return view.toCamera(
+          pose.position({c & 1 ? box.hi.x : box.lo.x, c & 2 ? box.hi.y : box.lo.y, c & 4 ? box.hi.z : box.lo.z}));
     };
     for (int a = 0; a < 8; ++a)
       for (int bit = 1; bit < 8; bit <<= 1) {
@@ -82,15 +90,80 @@ std::vector<Segment> wallSegments(const RenderScene& scene, const CameraView& vi
   return segments;
 }
 
+// A sphere of radius r about the world point x, projected: its camera-space centre and the
+// pixels it may cover. False, and no pixel, when it lies behind the eye, is cut by it, or is
+// not finite.
+bool project(const CameraView& view, const Vec3d& x, double r, double zNear, int W, int H, Splat& s) {
+  const Vec3d c = view.toCamera(x);
+  if (!(c.z > r + zNear) || !isFinite(c)) return false;
+  double lo, hi;
+  tangentRange(c.x, c.z, r, lo, hi);
+  pixelRange(view.pixelX({lo, 0, 1}), view.pixelX({hi, 0, 1}), W, s.x0, s.x1);
+  tangentRange(c.y, c.z, r, lo, hi);
+  pixelRange(view.pixelY({0, hi, 1}), view.pixelY({0, lo, 1}), H, s.y0, s.y1);
+  s.c = Vec3f(c);
+  return true;
+}
+
+// Splats grouped by the tiles they may cover: tile t holds entries[start[t], start[t + 1]).
+struct TileBins {
+  std::vector<Index> entries, start;
+};
+
+// A counting sort per block of splats, blocks in a fixed order: the same bins whatever the
+// thread count.
+TileBins binToTiles(const std::vector<Splat>& splats, int tilesX, int tilesY, const ExecutionPolicy& policy) {
+  const Index n = Index(splats.size());
+  const std::size_t T = std::size_t(tilesX) * tilesY;
+  const Index block = std::max(kReductionBlock, (n + 63) / 64);  // at most 64 blocks of counts
+  const Index blocks = blockCount(n, block);
+  std::vector<Index> slot(std::size_t(blocks) * T, 0);
+  auto forEachTileOf = [&](const Splat& s, auto&& fn) {
+    if (s.x0 > s.x1 || s.y0 > s.y1) return;
+    for (int ty = s.y0 / kTile; ty <= s.y1 / kTile; ++ty)
+      for (int tx = s.x0 / kTile; tx <= s.x1 / kTile; ++tx) fn(std::size_t(ty) * tilesX + tx);
+  };
+  forEachBlock(
+      policy, n,
+      [&](Index begin, Index end, Index b) {
+        Index* count = slot.data() + std::size_t(b) * T;
+        for (Index i = begin; i < end; ++i) forEachTileOf(splats[i], [&](std::size_t t) { ++count[t]; });
+      },
+      block);
+  TileBins bins;
+  bins.start.resize(T + 1);
+  Index total = 0;
+  for (std::size_t t = 0; t < T; ++t) {
+    bins.start[t] = total;
+    for (Index b = 0; b < blocks; ++b) {
+      const Index c = slot[std::size_t(b) * T + t];
+      slot[std::size_t(b) * T + t] = total;
+      total += c;
+    }
+  }
+  bins.start[T] = total;
+  bins.entries.resize(total);
+  forEachBlock(
+      policy, n,
+      [&](Index begin, Index end, Index b) {
+        Index* next = slot.data() + std::size_t(b) * T;
+        for (Index i = begin; i < end; ++i)
+          forEachTileOf(splats[i], [&](std::size_t t) { bins.entries[next[t]++] = i; });
+      },
+      block);
+  return bins;
+}
+
 // Everything a tile reads: shared by all tiles, written by none.
 struct TileInputs {
   const RenderSettings& settings;
   const CameraView& view;
-  const std::vector<Splat>& splats;
-  const std::vector<Index>& entries;    // particle indices, grouped by tile
-  const std::vector<Index>& tileStart;  // tile t holds entries[tileStart[t], tileStart[t + 1])
+  const std::vector<Splat>& splats;  // fluid particles
+  const TileBins& bins;
+  const std::vector<Splat>& glass;  // shaped walls' boundary particles
+  const TileBins& glassBins;
   const std::vector<Segment>& segments;
-  float radius;
+  float radius, glassRadius;
   int tilesX;
 };
 
@@ -111,8 +184,8 @@ void renderTile(int tile, const TileInputs& in, Image& image) {
   // Nearest sphere per pixel; in entry order with a strict test, so ties go the same way
   // whatever thread runs the tile.
   const float r2 = in.radius * in.radius;
-  for (Index e = in.tileStart[tile]; e < in.tileStart[tile + 1]; ++e) {
-    const Index p = in.entries[e];
+  for (Index e = in.bins.start[tile]; e < in.bins.start[tile + 1]; ++e) {
+    const Index p = in.bins.entries[e];
     const Splat& s = in.splats[p];
     const int x0 = std::max(s.x0, px0) - px0, x1 = std::min(s.x1, px0 + tw - 1) - px0;
     const int y0 = std::max(s.y0, py0) - py0, y1 = std::min(s.y1, py0 + th - 1) - py0;
@@ -153,7 +226,39 @@ void renderTile(int tile, const TileInputs& in, Image& image) {
       color[k] = s.color * (kAmbient + kDiffuse * diffuse) + Vec3f(1, 1, 1) * (kSpecular * specular);
     }
 
-  // Wall edges, antialiased by their distance to the pixel centre, hidden behind fluid by
+  // Glass: each boundary particle in front of the fluid adds optical depth, a smooth bump of
+  // the ray's distance from it, normalised so that one layer seen face on has the opacity
+  // settings.glassOpacity. Where the ray runs along a wall (a glass's sides and rim) it meets
+  // many, and the wall reads as an outline; fluid behind a wall shows through it. A sum, so
+  // the entry order does not matter but for rounding.
+  if (in.glassBins.start[tile] < in.glassBins.start[tile + 1]) {
+    float tau[kTile * kTile] = {};
+    const float g2 = in.glassRadius * in.glassRadius;
+    for (Index e = in.glassBins.start[tile]; e < in.glassBins.start[tile + 1]; ++e) {
+      const Splat& s = in.glass[in.glassBins.entries[e]];
+      const int x0 = std::max(s.x0, px0) - px0, x1 = std::min(s.x1, px0 + tw - 1) - px0;
+      const int y0 = std::max(s.y0, py0) - py0, y1 = std::min(s.y1, py0 + th - 1) - py0;
+      for (int j = y0; j <= y1; ++j)
+        for (int i = x0; i <= x1; ++i) {
+          const Vec3f w{u[i], v[j], 1.0f};
+          const float s0 = dot(w, s.c) / dot(w, w);
+          if (!(s0 < depth[j * kTile + i])) continue;
+          const float b = 1 - squaredNorm(s.c - w * s0) / g2;
+          if (b > 0) tau[j * kTile + i] += b * b;
+        }
+    }
+    // Bumps (1 - d^2/g^2)^2 of radius g = kGlassBump s sum to pi g^2 / 3 per s^2 of a layer.
+    const float perBump =
+        float(-std::log(1 - in.settings.glassOpacity) * 3 / (std::numbers::pi * kGlassBump * kGlassBump));
+    const Vec3f glassColor(in.settings.glassColor);
+    for (int j = 0; j < th; ++j)
+      for (int i = 0; i < tw; ++i) {
+        const int k = j * kTile + i;
+        if (tau[k] > 0) color[k] = glassColor + (color[k] - glassColor) * std::exp(-perBump * tau[k]);
+      }
+  }
+
+  // Box wall edges, antialiased by their distance to the pixel centre, hidden behind fluid by
   // their perspective-correct depth.
   const double halfWidth = 0.5 * in.settings.wallLineWidth;
   const Vec3f wallColor(in.settings.wallColor);
@@ -187,75 +292,46 @@ Camera cameraFor(const RenderScene& scene, const RenderSettings& settings) {
   return settings.camera ? *settings.camera : defaultCamera(scene.domain, double(settings.width) / settings.height);
 }
 
-Image renderFrame(const FrameData& frame, const RenderScene& scene, const RenderSettings& settings) {
+Image renderFrame(const FrameData& frame, const RenderScene& scene, const RenderSettings& settings, double time) {
   if (frame.phases != scene.phaseColors.size())
     throw std::invalid_argument("renderFrame: the frame has " + std::to_string(frame.phases) +
                                 " phases, the scene colours " + std::to_string(scene.phaseColors.size()));
   const int W = settings.width, H = settings.height;
   const CameraView view(cameraFor(scene, settings), W, H);
-  const double r = scene.particleRadius;
+  const double r = scene.particleRadius, glassRadius = kGlassBump * 2 * r;
   const double zNear = 1e-3 * norm(view.camera().target - view.camera().eye);
 
-  // 1. Project every particle: camera-space centre, colour and the pixels it may cover.
+  // 1. Project every particle: camera-space centre, colour and the pixels it may cover; and
+  // every shaped wall's boundary particle, at its wall's pose at `time`.
   const Index n = frame.size(), K = frame.phases;
   std::vector<Splat> splats(n);
   forEachParticle(settings.policy, n, [&](Index i) {
-    Splat& s = splats[i];
-    const Vec3d c = view.toCamera(Vec3d(frame.x[i]));
-    if (!(c.z > r + zNear) || !isFinite(c)) return;  // behind, cut by the eye, or NaN
-    double lo, hi;
-    tangentRange(c.x, c.z, r, lo, hi);
-    pixelRange(view.pixelX({lo, 0, 1}), view.pixelX({hi, 0, 1}), W, s.x0, s.x1);
-    tangentRange(c.y, c.z, r, lo, hi);
-    pixelRange(view.pixelY({0, hi, 1}), view.pixelY({0, lo, 1}), H, s.y0, s.y1);
-    s.c = Vec3f(c);
-    s.color = blendedColor(frame.alpha.data() + std::size_t(i) * K, K, scene);
+    if (project(view, Vec3d(frame.x[i]), r, zNear, W, H, splats[i]))
+      splats[i].color = blendedColor(frame.alpha.data() + std::size_t(i) * K, K, scene);
   });
-
-  // 2. Bin them to tiles: a counting sort per block of particles, blocks in a fixed order.
-  const int tilesX = (W + kTile - 1) / kTile, tilesY = (H + kTile - 1) / kTile;
-  const std::size_t T = std::size_t(tilesX) * tilesY;
-  const Index block = std::max(kReductionBlock, (n + 63) / 64);  // at most 64 blocks of counts
-  const Index blocks = blockCount(n, block);
-  std::vector<Index> slot(std::size_t(blocks) * T, 0);
-  auto forEachTileOf = [&](const Splat& s, auto&& fn) {
-    if (s.x0 > s.x1 || s.y0 > s.y1) return;
-    for (int ty = s.y0 / kTile; ty <= s.y1 / kTile; ++ty)
-      for (int tx = s.x0 / kTile; tx <= s.x1 / kTile; ++tx) fn(std::size_t(ty) * tilesX + tx);
-  };
-  forEachBlock(
-      settings.policy, n,
-      [&](Index begin, Index end, Index b) {
-        Index* count = slot.data() + std::size_t(b) * T;
-        for (Index i = begin; i < end; ++i) forEachTileOf(splats[i], [&](std::size_t t) { ++count[t]; });
-      },
-      block);
-  std::vector<Index> tileStart(T + 1);
-  Index total = 0;
-  for (std::size_t t = 0; t < T; ++t) {
-    tileStart[t] = total;
-    for (Index b = 0; b < blocks; ++b) {
-      const Index c = slot[std::size_t(b) * T + t];
-      slot[std::size_t(b) * T + t] = total;
-      total += c;
-    }
+  std::size_t glassCount = 0;
+  for (const ShapedWall& wall : scene.shapedWalls) glassCount += wall.x.size();
+  std::vector<Splat> glass(glassCount);
+  Splat* next = glass.data();
+  for (const ShapedWall& wall : scene.shapedWalls) {
+    const RigidState pose = wall.motion.state(time);
+    forEachParticle(settings.policy, Index(wall.x.size()), [&](Index b) {
+      project(view, pose.position(Vec3d(wall.x[b])), glassRadius, zNear, W, H, next[b]);
+    });
+    next += wall.x.size();
   }
-  tileStart[T] = total;
-  std::vector<Index> entries(total);
-  forEachBlock(
-      settings.policy, n,
-      [&](Index begin, Index end, Index b) {
-        Index* next = slot.data() + std::size_t(b) * T;
-        for (Index i = begin; i < end; ++i) forEachTileOf(splats[i], [&](std::size_t t) { entries[next[t]++] = i; });
-      },
-      block);
+
+  // 2. Bin them to tiles.
+  const int tilesX = (W + kTile - 1) / kTile, tilesY = (H + kTile - 1) / kTile;
+  const TileBins bins = binToTiles(splats, tilesX, tilesY, settings.policy);
+  const TileBins glassBins = binToTiles(glass, tilesX, tilesY, settings.policy);
 
   // 3. Each tile gathers its particles and the wall edges, and writes only its own pixels.
   Image image(W, H);
-  const std::vector<Segment> segments = wallSegments(scene, view, zNear);
-  const TileInputs in{settings, view, splats, entries, tileStart, segments, float(r), tilesX};
+  const std::vector<Segment> segments = wallSegments(scene, view, zNear, time);
+  const TileInputs in{settings, view, splats, bins, glass, glassBins, segments, float(r), float(glassRadius), tilesX};
   forEachBlockDynamic(
-      settings.policy, Index(T),
+      settings.policy, Index(tilesX) * tilesY,
       [&](Index begin, Index end, Index) {
         for (Index t = begin; t < end; ++t) renderTile(int(t), in, image);
       },

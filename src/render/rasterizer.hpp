@@ -1,7 +1,8 @@
 #pragma once
 // The preview renderer: fluid particles as lit spheres of radius s/2, coloured by their
 // phase fractions, with exact per-pixel sphere depth (intersecting spheres cut each other
-// right), and walls as thin depth-tested box outlines.
+// right); box walls as thin depth-tested outlines, shaped walls as glass (their boundary
+// particles as faint translucent splats over the fluid behind them).
 //
 // Parallel without atomics or locks, and independent of the thread count: particles are
 // projected per particle, binned to 32x32-pixel tiles by a counting sort whose order is
@@ -17,8 +18,9 @@ namespace mixsph {
 // The camera a frame is rendered with: settings.camera, or the default view of the domain.
 Camera cameraFor(const RenderScene& scene, const RenderSettings& settings);
 
-// Renders one frame. frame.phases must equal scene.phaseColors.size() (std::invalid_argument
-// otherwise); fractions are clamped to [0, 1] and normalised before blending the colours.
-Image renderFrame(const FrameData& frame, const RenderScene& scene, const RenderSettings& settings);
+// Renders one frame, its moving walls at their pose at `time` (s; RenderScene::frameTime).
+// frame.phases must equal scene.phaseColors.size() (std::invalid_argument otherwise);
+// fractions are clamped to [0, 1] and normalised before blending the colours.
+Image renderFrame(const FrameData& frame, const RenderScene& scene, const RenderSettings& settings, double time = 0);
 
 }  // namespace mixsph

@@ -34,7 +34,7 @@ Image renderRunFrame(const std::string& runDir, std::uint64_t frame, const Rende
     throw InputError((fs::path(runDir) / "frames").string(),
                      "no frame " + std::to_string(frame) + " (the run has frames " +
                          std::to_string(frames.front().number) + " to " + std::to_string(frames.back().number) + ")");
-  return renderFrame(readRunFrame(found->path, scene), scene, settings);
+  return renderFrame(readRunFrame(found->path, scene), scene, settings, scene.frameTime(frame));
 }
 
 RunRenderer::RunRenderer(const std::string& runDir, RenderSettings settings)
@@ -55,7 +55,7 @@ std::string RunRenderer::imagePath(std::uint64_t frame) const {
 
 std::string RunRenderer::renderToPng(const FrameFile& frame) const {
   const std::string path = imagePath(frame.number);
-  writePng(renderFrame(readRunFrame(frame.path, scene_), scene_, settings_), path);
+  writePng(renderFrame(readRunFrame(frame.path, scene_), scene_, settings_, scene_.frameTime(frame.number)), path);
   return path;
 }
 

@@ -15,8 +15,10 @@ struct RenderSettings {
   int width = 960, height = 540;       // pixels, each in [1, kMaxImageSide]
   std::optional<Camera> camera;        // default: defaultCamera(scene domain, width / height)
   Vec3d background{0.93, 0.93, 0.91};  // light neutral grey
-  Vec3d wallColor{0.22, 0.22, 0.25};   // outlines of walls
+  Vec3d wallColor{0.22, 0.22, 0.25};   // outlines of box walls
   double wallLineWidth = 1.5;          // pixels, > 0
+  Vec3d glassColor{0.6, 0.63, 0.66};   // shaped walls: light grey glass
+  double glassOpacity = 0.12;          // of one layer of a shaped wall seen face on, in [0, 1)
   ExecutionPolicy policy;              // threads; the image does not depend on their number
 };
 
