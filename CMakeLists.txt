@@ -96,7 +96,7 @@ target_link_libraries(mixsph_transport PUBLIC mixsph_neighbors mixsph_particles)
 
 add_library(mixsph_mixture STATIC src/mixture/mixture_solver.cpp src/mixture/density_pressure.cpp
                                   src/mixture/pair_forces.cpp src/mixture/phase_velocities.cpp
-                                  src/mixture/diagnostics.cpp)
+                                  src/mixture/diagnostics.cpp src/mixture/fluid_sources.cpp)
 target_link_libraries(mixsph_mixture PUBLIC mixsph_transport mixsph_boundaries mixsph_particles)
 
 add_library(mixsph_scene STATIC src/scene/schema.cpp src/scene/scene_schema.cpp src/scene/scene_loader.cpp

@@ -3,7 +3,8 @@
 add_library(mixsph_experiments STATIC ${PROJECT_SOURCE_DIR}/src/experiments/experiments.cpp
                                       ${PROJECT_SOURCE_DIR}/src/experiments/experiment_support.cpp
                                       ${PROJECT_SOURCE_DIR}/src/experiments/validation.cpp
-                                      ${PROJECT_SOURCE_DIR}/src/experiments/walls.cpp)
+                                      ${PROJECT_SOURCE_DIR}/src/experiments/walls.cpp
+                                      ${PROJECT_SOURCE_DIR}/src/experiments/mixing.cpp)
 target_link_libraries(mixsph_experiments PUBLIC mixsph_io mixsph_render)
 
 target_sources(mixsph_app PRIVATE ${PROJECT_SOURCE_DIR}/app/experiment_command.cpp)

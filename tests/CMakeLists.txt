@@ -22,4 +22,8 @@ mixsph_test(test_walls physics test_walls.cpp)
 mixsph_test(test_initial_fluid unit test_initial_fluid.cpp)
 mixsph_test(test_geometry unit test_geometry.cpp)
 mixsph_test(test_scene_shapes physics test_scene_shapes.cpp)
+# The filled glass and bunny watched for 2 s instead of 0.3 s.
+mixsph_test(test_scene_shapes_full slow test_scene_shapes.cpp)
+target_compile_definitions(test_scene_shapes_full PRIVATE MIXSPH_FULL_LENGTH)
 mixsph_test(test_moving_walls physics test_moving_walls.cpp)
+mixsph_test(test_sources physics test_sources.cpp)

@@ -99,7 +99,7 @@ TEST(Scene, ErrorsNameTheJsonPath) {
             "s.json: phases[0].color: must be an array of 3 numbers [x, y, z], got [1,0]");
   EXPECT_EQ(errorWith("phases[1].name=\"a\""), "s.json: phases[1].name: duplicate phase name \"a\"");
   EXPECT_EQ(errorWithout("phases"), "s.json: phases: missing required field");
-  EXPECT_EQ(errorWithout("fluid"), "s.json: fluid: missing required field");
+  EXPECT_EQ(errorWithout("fluid"), "s.json: fluid: the scene has no fluid: give `fluid` regions or `emitters`");
 }
 
 TEST(Scene, OverridesReachAnyValue) {

@@ -63,58 +63,94 @@ std::string errorOf(const std::string& json, const std::vector<std::string>& set
 
 }  // namespace
 
+// How long the fills are watched: 0.4 s in the default suite, the 2 s under `slow`.
+#ifdef MIXSPH_FULL_LENGTH
+constexpr double kWatch = 2.0;
+#else
+constexpr double kWatch = 0.4;
+#endif
+
+// A filled container watched for kWatch s: the fastest particle over the second half, the
+// largest pressure over that time in units of rho g H (H the fill's depth), and whether every
+// particle stayed inside (the test's own inside check).
+struct Watched {
+  double lateMaxSpeed = 0, latePressure = 0;
+  Index escaped = 0;
+};
+
+template <class Inside>
+Watched watch(MixtureSolver& s, double depth, Inside inside) {
+  Watched w;
+  while (s.time() < kWatch - 1e-9) {
+    s.step();
+    if (s.time() < 0.5 * kWatch) continue;
+    const auto u = s.store().get(s.fields().u);
+    const auto p = s.store().get(s.fields().p);
+    for (Index i = 0; i < s.particleCount(); ++i) {
+      w.lateMaxSpeed = std::max(w.lateMaxSpeed, double(norm(u[i])));
+      w.latePressure = std::max(w.latePressure, double(p[i]) / (1000 * 9.81 * depth));
+    }
+  }
+  const auto x = s.store().get(s.fields().x);
+  for (Index i = 0; i < s.particleCount(); ++i) w.escaped += inside(Vec3d(x[i])) ? 0 : 1;
+  w.escaped += s.initialParticleCount() - s.particleCount();
+  return w;
+}
+
+// No two particles of a fill closer than 0.9 s (they start on the lattice).
+double closestPair(const MixtureSolver& s) {
+  const auto x = s.store().get(s.fields().x);
+  double best = 1e30;
+  for (Index i = 0; i < s.particleCount(); ++i)
+    for (Index j : s.neighbors()[i]) best = std::min(best, double(norm(x[i] - x[j])));
+  return best;
+}
+
 TEST(Shapes, AGlassFilledAtRestStaysAtRest) {
+  schema::Json doc = schema::Json::parse(kGlass);
+  doc["initial"] = {{"settle", 0}};  // the fill as cut from the lattice, before it settles
+  const Simulation cut(readScene(doc, "glass"), "glass");
+  EXPECT_GT(closestPair(cut.solver()), 0.9 * 0.005);
   Simulation sim(test::sceneFromJson(kGlass), "glass");
   MixtureSolver& s = sim.solver();
-  // The lattice points of the cavity but for those closer than 0.9 s to the wall: measured
-  // 1,438 of the frustum's 1,596 spacings cubed.
+  // The lattice points of the cavity but for a band 0.1 s deep along the wall: measured 1,588
+  // particles for the frustum's 1,596 spacings cubed.
   const double s3 = std::pow(0.005, 3);
   const double cavity = RevolutionShape({{0, 0}, {0.03, 0}, {0.035, 0.06}}, 0).volume() / s3;
   RecordProperty("particles", std::to_string(s.particleCount()));
-  EXPECT_GT(s.particleCount(), 0.85 * cavity);
-  EXPECT_LT(s.particleCount(), cavity);
-  double lateMax = 0;
-  while (s.time() < 0.3 - 1e-9) {
-    s.step();
-    if (s.time() < 0.15) continue;
-    const auto u = s.store().get(s.fields().u);
-    for (Index i = 0; i < s.particleCount(); ++i) lateMax = std::max(lateMax, double(norm(u[i])));
-  }
-  // Measured 0.0074 m/s at 0.5 s.
-  RecordProperty("late_max_speed", std::to_string(lateMax));
-  EXPECT_LT(lateMax, 0.05);
+  EXPECT_NEAR(s.particleCount(), cavity, 0.02 * cavity);
+  EXPECT_EQ(s.time(), 0.0);  // the settling steps do not count
   // Every particle inside the bowl: above its floor, within its radius at its height.
-  const auto x = s.store().get(s.fields().x);
-  for (Index i = 0; i < s.particleCount(); ++i) {
-    const double h = x.y[i] - 0.02, r = std::hypot(x.x[i] - 0.06, x.z[i] - 0.06);
-    ASSERT_GT(h, 0.0) << "particle " << i;
-    ASSERT_LT(r, 0.03 + std::max(h, 0.0) / 0.06 * 0.005) << "particle " << i;
-  }
-  EXPECT_EQ(s.particleCount(), s.initialParticleCount());
+  const Watched w = watch(s, 0.06, [](const Vec3d& x) {
+    const double h = x.y - 0.02, r = std::hypot(x.x - 0.06, x.z - 0.06);
+    return h > 0 && r < 0.03 + std::max(h, 0.0) / 0.06 * 0.005;
+  });
+  // The rest tank's bounds (tests/test_walls.cpp): see RecordProperty.
+  RecordProperty("late_max_speed", std::to_string(w.lateMaxSpeed));
+  RecordProperty("late_pressure_rho_g_H", std::to_string(w.latePressure));
+  EXPECT_LT(w.lateMaxSpeed, 0.05);
+  EXPECT_LT(w.latePressure, 2.0);
+  EXPECT_EQ(w.escaped, 0u);
 }
 
-// A sealed container of mesh walls keeps every particle inside it. (It does not come to rest
-// within 0.3 s: 3,576 of the 3,745 particles move faster than 0.1 m/s at 0.02 s and the
-// centroid drops 4.2 mm by 0.06 s, as the fluid settles into the gaps of up to 2 s that the
-// cut lattice leaves beside the curved wall; then up to 0.7 m/s in the head. Moving the points
-// beside the walls out to a box's first-layer distance instead made the glass and the bunny
-// blow up in their first step; fitting a fill to curved walls is still to do.)
-TEST(Shapes, ASealedBunnyHoldsItsFluid) {
+// A sealed container of mesh walls, filled, keeps every particle inside it and stays at rest.
+TEST(Shapes, ASealedBunnyHoldsItsFluidAtRest) {
   const std::string file = test::sourceDir() + "/data/bunny.obj";
   Simulation sim(test::sceneFromJson(bunnyScene(file)), "bunny");
   MixtureSolver& s = sim.solver();
   const TriangleMesh bunny =
       TriangleMesh::loadObj(file).transformed(Transform::fromParts({0.014, 0.014, 0.014}, {0, 1, 0}, 0, {0.08, 0.01, 0.07}));
+  // Within 3 % of the enclosed volume (divergence theorem) over s^3.
   const double volume = bunny.volume() / std::pow(0.005, 3);
   RecordProperty("particles", std::to_string(s.particleCount()));
-  EXPECT_GT(s.particleCount(), 0.7 * volume);
-  EXPECT_LT(s.particleCount(), volume);
-  while (s.time() < 0.3 - 1e-9) s.step();
-  const auto x = s.store().get(s.fields().x);
-  Index outside = 0;
-  for (Index i = 0; i < s.particleCount(); ++i) outside += bunny.contains(Vec3d(x[i])) ? 0 : 1;
-  EXPECT_EQ(outside, 0);
-  EXPECT_EQ(s.particleCount(), s.initialParticleCount());
+  RecordProperty("fill_over_volume", std::to_string(s.particleCount() / volume));
+  EXPECT_NEAR(s.particleCount(), volume, 0.03 * volume);
+  const Watched w = watch(s, 0.135, [&](const Vec3d& x) { return bunny.contains(x); });
+  RecordProperty("late_max_speed", std::to_string(w.lateMaxSpeed));
+  RecordProperty("late_pressure_rho_g_H", std::to_string(w.latePressure));
+  EXPECT_LT(w.lateMaxSpeed, 0.05);
+  EXPECT_LT(w.latePressure, 2.0);
+  EXPECT_EQ(w.escaped, 0u);
 }
 
 TEST(Shapes, AMeshIsFoundBesideTheSceneFile) {

@@ -7,8 +7,10 @@
 #include <iomanip>
 #include <sstream>
 
+#include "core/error.hpp"
 #include "experiments/experiment.hpp"
 #include "io/atomic_file.hpp"
+#include "io/run_output.hpp"
 #include "scene/scene_loader.hpp"
 
 namespace mixsph {
@@ -17,6 +19,22 @@ Scene experimentScene(const std::string& json, const std::vector<std::string>& o
   schema::Json doc = schema::Json::parse(json);
   for (const std::string& o : overrides) applyOverride(doc, o);
   return readScene(doc, name);
+}
+
+std::string scenePath(const ExperimentOptions& o, const std::string& name) {
+  return (std::filesystem::path(o.scenes) / (name + (o.quick ? "_small.json" : ".json"))).string();
+}
+
+RunResult runInto(const Scene& scene, const std::string& source, const std::string& dir, const ExperimentOptions& o,
+                  const std::function<void(const MixtureSolver&, const FrameRecord&)>& onFrame) {
+  Simulation sim(scene, source, o.policy);
+  RunOutput output(dir, sim.scene());
+  const RunResult r = sim.run({}, &output, nullptr, [&](const FrameRecord& f) {
+    if (onFrame) onFrame(sim.solver(), f);
+  });
+  output.writeSummary(sim.summary(r));
+  if (!r.completed) throw BlowUpError(source + ": " + r.failure);
+  return r;
 }
 
 void Table::write(const std::string& path) const {

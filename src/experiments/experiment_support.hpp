@@ -2,10 +2,12 @@
 // What the experiments share: scenes from JSON text, tables written as CSV, and the text of
 // their reports.
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "io/gnuplot.hpp"
+#include "io/simulation.hpp"
 #include "mixture/mixture_solver.hpp"
 #include "scene/scene.hpp"
 #include "scene/schema.hpp"
@@ -45,6 +47,14 @@ struct ExperimentOptions;
 
 // A file of the experiment's output folder.
 std::string path(const ExperimentOptions& o, const std::string& file);
+
+// A shipped scene of o.scenes by name: name.json, or name_small.json with o.quick.
+std::string scenePath(const ExperimentOptions& o, const std::string& name);
+
+// Runs a scene into `dir` (stats.csv, summary.json; frames only as the scene asks), calling
+// onFrame with the solver after each frame's record. Throws BlowUpError if it blows up.
+RunResult runInto(const Scene& scene, const std::string& source, const std::string& dir, const ExperimentOptions& o,
+                  const std::function<void(const MixtureSolver&, const FrameRecord&)>& onFrame = {});
 
 // A progress line on stderr (unless o.verbose is false).
 void say(const ExperimentOptions& o, const std::string& text);

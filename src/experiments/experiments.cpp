@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/experiment_support.hpp"
+#include "experiments/mixing.hpp"
 #include "experiments/walls.hpp"
 #include "experiments/validation.hpp"
 #include "io/gnuplot.hpp"
@@ -26,24 +27,6 @@ namespace mixsph {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string scenePath(const ExperimentOptions& o, const std::string& name) {
-  return (fs::path(o.scenes) / (name + (o.quick ? "_small.json" : ".json"))).string();
-}
-
-// Runs a scene into `dir` (stats.csv, summary.json; frames only as the scene asks), calling
-// onFrame with the solver after each frame's record. Throws BlowUpError if it blows up.
-RunResult runInto(const Scene& scene, const std::string& source, const std::string& dir, const ExperimentOptions& o,
-                  const std::function<void(const MixtureSolver&, const FrameRecord&)>& onFrame = {}) {
-  Simulation sim(scene, source, o.policy);
-  RunOutput output(dir, sim.scene());
-  const RunResult r = sim.run({}, &output, nullptr, [&](const FrameRecord& f) {
-    if (onFrame) onFrame(sim.solver(), f);
-  });
-  output.writeSummary(sim.summary(r));
-  if (!r.completed) throw BlowUpError(source + ": " + r.failure);
-  return r;
-}
 
 // ---- correction: the transport dam break with each correction mode (Fig. 10, 11), and a
 // three-phase, diffusive one.
@@ -423,6 +406,9 @@ const std::vector<Experiment>& experiments() {
       {"hydrostatic", "columns at rest: pressure against rho g (H - y), fractions unchanged", hydrostaticExperiment},
       {"walls", "a tank at rest, impacts at a wall, an edge and a corner, a dam break front: default and first walls",
        wallsExperiment},
+      {"mixing", "two blocks of 800 and 1000 kg/m^3 left alone and stirred by a moving wall: variance of alpha over "
+                 "time (Fig. 8)",
+       mixingExperiment},
       {"table1", "mixsph bench over the shipped scenes, as the paper's Table 1", table1Experiment},
   };
   return all;

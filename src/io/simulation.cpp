@@ -17,7 +17,7 @@ Simulation::Simulation(Scene scene, std::string source, ExecutionPolicy policy)
     : scene_(std::move(scene)), source_(std::move(source)) {
   solver_ = makeSolver(scene_, source_, policy);
   volume0_ = diagnose(*solver_).volume;
-  energyInput_ = solver_->walls().moves();
+  energyInput_ = solver_->walls().moves() || !solver_->emitters().empty();
 }
 
 std::uint64_t Simulation::totalSteps(const RunLimits& limits) const {
@@ -43,8 +43,16 @@ FrameRecord Simulation::record(std::uint64_t frame, const StageTimes& msPerStep,
   r.potentialEnergy = d.potentialEnergy;
   r.volume = d.volume;
   r.minAlpha = minAlpha.empty() ? d.minAlpha : minAlpha;
-  for (std::size_t k = 0; k < d.volume.size(); ++k)
-    r.volumeRelError.push_back(volume0_[k] > 0 ? (d.volume[k] - volume0_[k]) / volume0_[k] : 0.0);
+  // What the numerics lost: the volume now, with what sinks and the domain's faces took, less
+  // what emitters brought, against all the volume the scene has had.
+  const auto& in = solver_->emittedVolume();
+  const auto& out = solver_->removedVolume();
+  for (std::size_t k = 0; k < d.volume.size(); ++k) {
+    const double had = volume0_[k] + in[k];
+    r.volumeRelError.push_back(had > 0 ? (d.volume[k] + out[k] - in[k] - volume0_[k]) / had : 0.0);
+  }
+  r.emitted = solver_->emittedParticles();
+  r.removed = solver_->sunkParticles() + solver_->removedParticles();
   r.msPerStep = msPerStep;
   r.correctedParticles = corrected;
   r.clampedParticles = clamped;
@@ -156,6 +164,8 @@ schema::Json Simulation::summary(const RunResult& result) const {
   j["threads"] = resolvedThreadCount(s.policy());
   j["particles"] = {{"fluid_initial", s.initialParticleCount()},
                     {"fluid_final", s.particleCount()},
+                    {"emitted", s.emittedParticles()},
+                    {"removed_by_sinks", s.sunkParticles()},
                     {"removed_leaving_domain", s.removedParticles()},
                     {"boundary", s.walls().particleCount()}};
   j["steps"] = result.steps;

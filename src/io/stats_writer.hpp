@@ -4,7 +4,7 @@
 //   kinetic_energy,potential_energy,
 //   then per phase k: volume_k,volume_rel_error_k,min_alpha_k,
 //   then ms_neighbors,ms_density,ms_momentum,ms_transport,ms_step,
-//   then corrected_particles,clamped_particles
+//   then corrected_particles,clamped_particles,emitted,removed
 // density error: rho_i / rho_m,i - 1 over the fluid particles (mean and max);
 // kinetic_energy = sum_i sum_k 1/2 m_k,i |u_k,i|^2 and potential_energy = sum_i sum_k m_k,i
 // (-g . (x_i - x_ref)), in J, with the phase masses m_k,i = alpha_k,i rho_k V0 and phase
@@ -12,13 +12,15 @@
 // domain's lower corner, so the potential energy is m |g| (y - domain.min.y)), which makes the
 // potential energy >= 0 for fluid inside the domain; their sum is the mechanical energy, which in
 // a closed scene only decreases (mixture/diagnostics.hpp; io/energy_watch.hpp warns otherwise);
-// volume_k = sum_i alpha_k,i V0 and volume_rel_error_k = (volume_k - volume_k at frame 0) /
-// volume_k at frame 0; min_alpha_k: the smallest alpha_k the transport predicted before
+// volume_k = sum_i alpha_k,i V0 and volume_rel_error_k = (volume_k + removed_k - emitted_k -
+// volume_k at frame 0) / (volume_k at frame 0 + emitted_k), with the volumes of phase k
+// emitters brought and sinks and the domain's faces took: the volume the numerics lost; min_alpha_k: the smallest alpha_k the transport predicted before
 // clamping, over the frame's steps (at frame 0, the smallest initial fraction); ms_*: the
 // mean wall-clock milliseconds per step of each stage over the frame's steps;
 // corrected_particles: mean number per step of particles whose first transport prediction went
 // negative (those the lambda correction acts on); clamped_particles: mean number per step of
-// particles with a negative fraction left for the clamp.
+// particles with a negative fraction left for the clamp; emitted, removed: particles emitted so
+// far, and removed so far by sinks or for leaving the domain.
 
 #include <cstdint>
 #include <fstream>
@@ -38,6 +40,7 @@ struct FrameRecord {
   std::vector<double> volume, volumeRelError, minAlpha;
   StageTimes msPerStep;
   double correctedParticles = 0, clampedParticles = 0;
+  Index emitted = 0, removed = 0;
 };
 
 class StatsWriter {

@@ -55,6 +55,8 @@ MixtureSolver::MixtureSolver(const SolverParams& params, PhaseTable phases, Init
 
   const Index n = Index(fluid.x.size());
   initialCount_ = n;
+  emittedVolume_.assign(K, 0.0);
+  removedVolume_.assign(K, 0.0);
   store_.resize(n);
   auto x = store_.get(fields_.x);
   auto alpha = store_.get(fields_.alpha);
@@ -87,7 +89,8 @@ void MixtureSolver::step() {
   StageTimes t;
   {
     ScopedTimer s(t.neighbors);
-    sortAndFindNeighbors();  // 1. sort into the grid, neighbour lists
+    if (!emitters_.empty()) emitFluid();  // 0. emitters insert fluid
+    sortAndFindNeighbors();               // 1. sort into the grid (sinks remove fluid), neighbour lists
   }
   {
     ScopedTimer s(t.density);
@@ -116,13 +119,81 @@ void MixtureSolver::sortAndFindNeighbors() {
   const double h = params_.supportRadius();
   const Box keep{params_.domain.lo - Vec3d(h, h, h), params_.domain.hi + Vec3d(h, h, h)};
   walls_->moveTo(policy_, grid_, time());  // moving walls at t^n
-  sort_.sort(policy_, grid_, keep, std::as_const(store_).get(fields_.x));
-  removed_ += sort_.removedCount();
+  sort_.sort(policy_, grid_, keep, std::as_const(store_).get(fields_.x), sinks_);
+  if (sort_.removedCount() > 0) {
+    // The removed particles' volumes, for the accounting (io/stats_writer.hpp), and who took them.
+    const Index K = phases_.count();
+    const auto x = std::as_const(store_).get(fields_.x);
+    const auto alpha = std::as_const(store_).get(fields_.alpha);
+    const double V0 = params_.restVolume();
+    for (Index i : sort_.removed()) {
+      for (Index k = 0; k < K; ++k) removedVolume_[k] += double(alpha[std::size_t(i) * K + k]) * V0;
+      bool sunk = false;
+      for (const Box& b : sinks_) sunk = sunk || b.contains(x[i]);
+      ++(sunk ? sunk_ : removed_);
+    }
+  }
   store_.permute(policy_, sort_.order());
   const auto x = std::as_const(store_).get(fields_.x);
   neighbors_.buildSorted(policy_, grid_, kernel_.supportRadius(), x, sort_.cellStart(), x, sort_.cellStart(),
                          /*excludeSelf=*/true);
   walls_->findNeighbors(policy_, grid_, kernel_, x, sort_.cellStart());
+}
+
+void MixtureSolver::setSources(const FluidSources& sources) {
+  if (steps_ > 0) throw std::logic_error("setSources: before the first step");
+  emitters_.clear();
+  for (const EmitterParams& e : sources.emitters) emitters_.emplace_back(e, params_.spacing);
+  sinks_ = sources.sinks;
+}
+
+void MixtureSolver::emitFluid() {
+  // The layers due, then only their points clear of the fluid: no fluid particle closer than
+  // 0.9 s. The fluid was sorted into the grid at the last step and has moved less than h / 2
+  // since, so the cells around a point's cell hold every particle within 0.9 s of it.
+  const Real clear2 = Real(0.81 * params_.spacing * params_.spacing);
+  const auto cellStart = sort_.cellStart();
+  const Index K = phases_.count();
+  for (Emitter& e : emitters_) {
+    emitScratch_.clear();
+    e.due(time(), emitScratch_);
+    if (emitScratch_.empty()) continue;
+    const auto x = std::as_const(store_).get(fields_.x);
+    std::size_t kept = 0;
+    for (const Vec3& p : emitScratch_) {
+      bool free = true;
+      grid_.forEachNeighborRow(p, [&](Index c0, Index c1) {
+        for (Index j = cellStart[c0]; j < cellStart[c1 + 1] && free; ++j) free = squaredNorm(x[j] - p) >= clear2;
+      });
+      if (free) emitScratch_[kept++] = p;
+    }
+    if (kept == 0) continue;
+    // The store's columns grow geometrically (std::vector), so emission reallocates O(log N)
+    // times over a run, not at every layer.
+    const Index n0 = store_.size(), n1 = n0 + Index(kept);
+    store_.resize(n1);
+    const auto xs = store_.get(fields_.x);
+    const auto alpha = store_.get(fields_.alpha);
+    const auto uk = store_.get(fields_.uk);
+    const auto u = store_.get(fields_.u);
+    const auto rhoM = store_.get(fields_.rhoM);
+    const auto id = store_.get(fields_.id);
+    const Vec3 velocity = Vec3(e.params().direction * e.params().speed);
+    const Real* a = e.params().fractions.data();
+    const double V0 = params_.restVolume();
+    for (Index i = n0; i < n1; ++i) {
+      xs.set(i, emitScratch_[i - n0]);
+      u[i] = velocity;
+      id[i] = initialCount_ + emitted_ + (i - n0);
+      for (Index k = 0; k < K; ++k) {
+        alpha[std::size_t(i) * K + k] = a[k];
+        uk[std::size_t(i) * K + k] = velocity;
+      }
+      rhoM[i] = phases_.mixtureRestDensity(a);
+    }
+    emitted_ += Index(kept);
+    for (Index k = 0; k < K; ++k) emittedVolume_[k] += double(kept) * double(a[k]) * V0;
+  }
 }
 
 void MixtureSolver::computeDensityAndPressure() {

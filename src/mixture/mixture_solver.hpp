@@ -10,6 +10,7 @@
 #include "boundaries/boundary_model.hpp"
 #include "core/parallel.hpp"
 #include "kernels/cubic_spline.hpp"
+#include "mixture/fluid_sources.hpp"
 #include "mixture/solver_params.hpp"
 #include "neighbors/cell_sort.hpp"
 #include "neighbors/neighbor_list.hpp"
@@ -33,7 +34,7 @@ struct FluidFields {
   FieldId<Vec3> uk;     // u_k, phase velocities (m/s), K per particle
   FieldId<Vec3> u;      // mixture velocity u = sum_k alpha_k u_k (m/s)
   FieldId<Real> rhoM;   // rest density of the mixture, sum_k alpha_k rho_k
-  FieldId<Index> id;    // stable particle id, 0..N0-1
+  FieldId<Index> id;    // stable particle id: 0..N0-1 at the start, then N0, N0+1, ... as emitted
   // Per step (scratch):
   FieldId<Real> rho;        // density estimate rho_i (Eq. 11)
   FieldId<Real> p;          // pressure (Eq. 12)
@@ -79,6 +80,15 @@ class MixtureSolver {
   Index initialParticleCount() const { return initialCount_; }
   // Particles removed so far because they left the domain.
   Index removedParticles() const { return removed_; }
+  // Emitters and sinks (fluid_sources.hpp), before the first step.
+  void setSources(const FluidSources& sources);
+  const std::vector<Emitter>& emitters() const { return emitters_; }
+  // Particles emitted and taken by sinks so far, and per phase the volumes (sum alpha_k V0,
+  // in m^3) they brought and took, with what left the domain.
+  Index emittedParticles() const { return emitted_; }
+  Index sunkParticles() const { return sunk_; }
+  const std::vector<double>& emittedVolume() const { return emittedVolume_; }
+  const std::vector<double>& removedVolume() const { return removedVolume_; }
   const StageTimes& lastStepTimes() const { return times_; }
   const TransportReport& lastTransport() const { return transportReport_; }
   // What the phase transport reads, from the current state (step 8; also for the benchmarks and
@@ -97,8 +107,14 @@ class MixtureSolver {
   // transport, model, gravity, time step; not the spacing, kernel or domain), e.g. to let a
   // scene settle before an experiment starts. Throws std::invalid_argument otherwise.
   void changeParams(const SolverParams& params);
+  // After the fractions were changed from outside (scene set-up): the mixture's rest density
+  // and velocity from them.
+  void refreshFromFractions() { updateFromFractions(); }
+  // Sets the clock back to t = 0 (after a settling phase), keeping the state.
+  void restartClock() { steps_ = 0; }
 
  private:
+  void emitFluid();                  // step 0 (sources)
   void sortAndFindNeighbors();       // step 1
   void computeDensityAndPressure();  // steps 2-3
   void computeForces();              // step 4
@@ -122,7 +138,11 @@ class MixtureSolver {
   TransportReport transportReport_{};
   StageTimes times_;
   std::uint64_t steps_ = 0;
-  Index initialCount_ = 0, removed_ = 0;
+  Index initialCount_ = 0, removed_ = 0, emitted_ = 0, sunk_ = 0;
+  std::vector<Emitter> emitters_;
+  std::vector<Box> sinks_;
+  std::vector<Vec3> emitScratch_;
+  std::vector<double> emittedVolume_, removedVolume_;
   mutable std::vector<Index> healthScratch_;
 };
 

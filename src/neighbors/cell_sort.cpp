@@ -4,13 +4,22 @@
 
 namespace mixsph {
 
-void CellSort::sort(const ExecutionPolicy& policy, const UniformGrid& grid, const Box& domain, ConstVec3ArrayView x) {
+void CellSort::sort(const ExecutionPolicy& policy, const UniformGrid& grid, const Box& domain, ConstVec3ArrayView x,
+                    std::span<const Box> drop) {
   const Index n = x.size();
   const Index cells = grid.cellCount();
   const Index outside = cells;  // one extra bucket after the last cell
   key_.resize(n);
   order_.resize(n);
-  forEachParticle(policy, n, [&](Index i) { key_[i] = domain.contains(x[i]) ? grid.cellIndex(x[i]) : outside; });
+  if (drop.empty()) {
+    forEachParticle(policy, n, [&](Index i) { key_[i] = domain.contains(x[i]) ? grid.cellIndex(x[i]) : outside; });
+  } else {
+    forEachParticle(policy, n, [&](Index i) {
+      bool keep = domain.contains(x[i]);
+      for (const Box& b : drop) keep = keep && !b.contains(x[i]);
+      key_[i] = keep ? grid.cellIndex(x[i]) : outside;
+    });
+  }
 
   // Histogram, exclusive prefix sum and stable scatter. These are serial: they are a few
   // memory sweeps of n and cells, a small share of a step (docs/performance.md).

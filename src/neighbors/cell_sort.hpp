@@ -23,11 +23,15 @@ struct Box {
 
 class CellSort {
  public:
-  void sort(const ExecutionPolicy& policy, const UniformGrid& grid, const Box& domain, ConstVec3ArrayView x);
+  // Particles outside `domain` or inside one of the `drop` boxes (sinks) are removed.
+  void sort(const ExecutionPolicy& policy, const UniformGrid& grid, const Box& domain, ConstVec3ArrayView x,
+            std::span<const Box> drop = {});
 
   // New particle i is old particle order()[i]; only particles inside the domain.
   std::span<const Index> order() const { return {order_.data(), kept_}; }
   Index removedCount() const { return Index(key_.size()) - kept_; }
+  // The old indices of the removed particles, in increasing order.
+  std::span<const Index> removed() const { return {order_.data() + kept_, order_.size() - kept_}; }
   // Particles of cell c are [cellStart()[c], cellStart()[c+1]) in the new order.
   std::span<const Index> cellStart() const { return cellStart_; }
   std::size_t allocatedBytes() const {

@@ -112,10 +112,34 @@ struct WallSpec : ShapeSpec {
   bool isBox() const { return type == "tank" || type == "solid_box"; }
 };
 
+enum class EmitterShape { Disc, Rectangle };
+
+// Fluid poured in through an opening (mixture/fluid_sources.hpp).
+struct EmitterSpec {
+  EmitterShape shape = EmitterShape::Disc;
+  Vec3d center;
+  Vec3d direction{0, -1, 0};  // any length but zero
+  double radius = 0;          // disc (m)
+  double width = 0, height = 0;  // rectangle (m)
+  Vec3d up{0, 1, 0};          // rectangle: the direction of its height
+  double speed = 0;           // m/s
+  std::vector<double> fractions;
+  double start = 0;           // s
+  std::optional<double> end;  // s; unset: until the run ends
+};
+
+// A box whose fluid is removed.
+struct SinkSpec {
+  Vec3d min, max;
+};
+
 // How the fluid starts (docs/scene-reference.md, `initial`).
 struct InitialSpec {
   bool fitToWalls = true;   // lattice at the same distance from every wall a fluid box touches
   bool hydrostatic = true;  // layers compressed to the hydrostatic pressure of their depth
+  // Damped settling before t = 0 (s); unset: 0.3 s where a fluid region is a shape, else none.
+  std::optional<double> settle;
+  double resolvedSettle(bool shapeFills) const { return settle.value_or(shapeFills ? 0.3 : 0.0); }
 };
 
 struct OutputSpec {
@@ -131,6 +155,8 @@ struct Scene {
   Box domain{{0, 0, 0}, {1, 1, 1}};
   std::vector<FluidBlockSpec> fluid;
   std::vector<WallSpec> walls;
+  std::vector<EmitterSpec> emitters;
+  std::vector<SinkSpec> sinks;
   InitialSpec initial;
   OutputSpec output;
 };

@@ -1,6 +1,7 @@
 #include "scene/scene_builder.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -22,6 +23,10 @@
 namespace mixsph {
 
 namespace {
+
+constexpr double kShapeClearance = 0.6;
+constexpr int kPushSteps = 300;          // settling steps at a tenth of the time step
+constexpr double kSettleDamping = 0.03;  // s, the time the settling velocities fall by e in
 
 std::vector<BoxFace> parseFaces(const std::vector<std::string>& names) {
   std::vector<BoxFace> faces;
@@ -91,11 +96,13 @@ std::vector<long> nearestWallParticles(const std::vector<Vec3>& points, const Sa
   return nearest;
 }
 
-// A shape's lattice points but for those closer than 0.9 s to a wall particle (a box's first
-// layer lies s from its wall). Where a curved or tilted wall cuts the lattice, this leaves gaps
-// of up to 2 s beside the wall, which the fluid settles into (tests/test_scene_shapes.cpp).
+// A shape's lattice points but for those closer than kShapeClearance s to a wall particle. The
+// wall's first layer lies s/2 beyond the shape's surface, so this keeps the points inside the
+// surface but for a band of 0.1 s: the fill's volume is the shape's (tests/test_scene_shapes.cpp).
+// Where a curved or tilted wall cuts the lattice, fluid particles start between 0.6 s and 1.5 s
+// from the wall instead of a box's s; the settling phase (initial.settle) moves them into place.
 std::vector<Vec3> clearOfWalls(const std::vector<Vec3>& points, const SampledScene& s, const Scene& scene) {
-  const std::vector<long> nearest = nearestWallParticles(points, s, scene, 0.9 * scene.solver.spacing);
+  const std::vector<long> nearest = nearestWallParticles(points, s, scene, kShapeClearance * scene.solver.spacing);
   std::vector<Vec3> kept;
   for (std::size_t i = 0; i < points.size(); ++i)
     if (nearest[i] < 0) kept.push_back(points[i]);
@@ -152,7 +159,7 @@ SampledScene sampleScene(const Scene& scene, const std::string& where) {
     s.walls.append(samples);
     s.wallOf.insert(s.wallOf.end(), samples.x.size(), Index(w));
   }
-  std::vector<Index> blockOf;
+  std::vector<Index>& blockOf = s.blockOf;
   const CubicSplineKernel kernel(Real(scene.solver.supportRadius()));
   std::vector<LatticeResponse> lattices;  // per particle, of its block's lattice
   for (std::size_t b = 0; b < scene.fluid.size(); ++b) {
@@ -211,6 +218,46 @@ RigidMotion wallMotion(const MotionSpec& spec) {
   return {};
 }
 
+void settle(MixtureSolver& solver, double duration) {
+  // The phases held: no drift (the equilibrium model with C_m = 0) and no diffusion.
+  const SolverParams run = solver.params();
+  SolverParams held = run;
+  held.model = MixtureModel::Equilibrium;
+  held.separation = 0;
+  held.diffusion = 0;
+  const FluidFields& f = solver.fields();
+  const Index K = solver.phases().count();
+  auto scale = [&](Real by) {
+    FieldStore& store = solver.mutableStore();
+    const auto u = store.get(f.u);
+    const auto uk = store.get(f.uk);
+    forEachParticle(solver.policy(), store.size(), [&](Index i) {
+      u[i] *= by;
+      for (Index k = 0; k < K; ++k) uk[std::size_t(i) * K + k] *= by;
+    });
+  };
+  // 1. At a tenth of the time step, strongly damped: particles that start too close to a wall
+  //    are pushed apart without flying off.
+  held.timeStep = run.timeStep / 10;
+  solver.changeParams(held);
+  for (int n = 0; n < kPushSteps; ++n) {
+    solver.step();
+    scale(Real(0.9));
+  }
+  // 2. At the time step, damped by e every kSettleDamping s (about critical for the sloshing of
+  //    a vessel a decimetre across): the fluid flows into the places a cut lattice leaves empty.
+  held.timeStep = run.timeStep;
+  solver.changeParams(held);
+  const Real keep = Real(std::exp(-run.timeStep / kSettleDamping));
+  for (std::uint64_t n = 0; n < std::uint64_t(std::ceil(duration / run.timeStep)); ++n) {
+    solver.step();
+    scale(keep);
+  }
+  scale(0);
+  solver.changeParams(run);
+  solver.restartClock();
+}
+
 std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string& where, ExecutionPolicy policy) {
   SampledScene s = sampleScene(scene, where);
   // Static walls in one set, sorted once; each moving wall's samples with its motion.
@@ -233,8 +280,46 @@ std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string&
       scene.solver.boundary == BoundaryMethod::Mirrored ? WallPressure::Mirrored : WallPressure::Extrapolated;
   std::unique_ptr<BoundaryModel> walls =
       std::make_unique<ParticleWalls>(BoundaryParticles(std::move(fixed)), pressure, std::move(moving));
-  return std::make_unique<MixtureSolver>(scene.solver, PhaseTable(scene.phases), std::move(s.fluid), std::move(walls),
-                                         policy);
+  auto solver = std::make_unique<MixtureSolver>(scene.solver, PhaseTable(scene.phases), std::move(s.fluid),
+                                                std::move(walls), policy);
+  bool shapes = false;
+  for (const FluidBlockSpec& b : scene.fluid) shapes = shapes || b.type != "box";
+  if (const double t = scene.initial.resolvedSettle(shapes); t > 0) {
+    settle(*solver, t);
+    // Two-coloured fills split by their plane where the particles have settled to.
+    FieldStore& store = solver->mutableStore();
+    const FluidFields& f = solver->fields();
+    const auto x = store.get(f.x);
+    const auto id = store.get(f.id);
+    const auto alpha = store.get(f.alpha);
+    const Index K = solver->phases().count();
+    for (Index i = 0; i < store.size(); ++i) {
+      const FluidBlockSpec& block = scene.fluid[s.blockOf[id[i]]];
+      if (block.fractionsBelow.empty()) continue;
+      const std::vector<double>& a = block.fractionsAt(Vec3d(x[i]));
+      for (Index k = 0; k < K; ++k) alpha[std::size_t(i) * K + k] = Real(a[k]);
+    }
+    solver->refreshFromFractions();
+  }
+  FluidSources sources;
+  for (const EmitterSpec& e : scene.emitters) {
+    EmitterParams p;
+    p.center = e.center;
+    p.direction = e.direction / norm(e.direction);
+    p.disc = e.shape == EmitterShape::Disc;
+    p.radius = e.radius;
+    p.width = e.width;
+    p.height = e.height;
+    p.up = e.up;
+    p.speed = e.speed;
+    for (double a : e.fractions) p.fractions.push_back(Real(a));
+    p.start = e.start;
+    p.end = e.end.value_or(std::numeric_limits<double>::infinity());
+    sources.emitters.push_back(std::move(p));
+  }
+  for (const SinkSpec& k : scene.sinks) sources.sinks.push_back(Box{k.min, k.max});
+  if (!sources.empty()) solver->setSources(sources);
+  return solver;
 }
 
 }  // namespace mixsph

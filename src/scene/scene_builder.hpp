@@ -16,6 +16,7 @@ struct SampledScene {
   InitialFluid fluid;
   WallSamples walls;
   std::vector<Index> wallOf;  // which walls[] entry each wall sample belongs to
+  std::vector<Index> blockOf;  // which fluid[] entry each fluid particle belongs to
 };
 
 // The motion a wall's `motion` describes.
@@ -24,6 +25,11 @@ RigidMotion wallMotion(const MotionSpec& spec);
 // Samples fluid and walls; throws InputError if a fluid block holds no particle or fluid
 // particles sit inside a wall (closer than s/2 to a boundary particle).
 SampledScene sampleScene(const Scene& scene, const std::string& where);
+
+// Lets the fluid settle before t = 0 (initial.settle), the phases held in place: 300 steps of a
+// tenth of the time step, velocities damped by 10 % a step, then `duration` simulated seconds at
+// the time step, velocities damped by e every 30 ms; then sets it to rest and the clock to 0.
+void settle(MixtureSolver& solver, double duration);
 
 std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string& where, ExecutionPolicy policy = {});
 

@@ -112,6 +112,28 @@ void validateRelations(Scene& s) {
       check(!overlap, p, "overlaps " + schema::elementPath("fluid", o));
     }
   }
+  check(!s.fluid.empty() || !s.emitters.empty(), "fluid", "the scene has no fluid: give `fluid` regions or `emitters`");
+  for (std::size_t e = 0; e < s.emitters.size(); ++e) {
+    const EmitterSpec& em = s.emitters[e];
+    const std::string p = schema::elementPath("emitters", e);
+    check(dot(em.direction, em.direction) > 0, p + ".direction", "must not be zero");
+    if (em.shape == EmitterShape::Disc) {
+      check(em.radius > 0, p + ".radius", "a disc emitter needs a radius above 0");
+    } else {
+      check(em.width > 0, p + ".width", "a rectangle emitter needs a width above 0");
+      check(em.height > 0, p + ".height", "a rectangle emitter needs a height above 0");
+    }
+    check(em.fractions.size() == K, p + ".fractions",
+          "must have one value per phase (" + std::to_string(K) + "), got " + std::to_string(em.fractions.size()));
+    double sum = 0;
+    for (double v : em.fractions) sum += v;
+    check(std::abs(sum - 1.0) <= 1e-6, p + ".fractions", "must sum to 1, got " + schema::dump(Json(sum)));
+    check(!em.end || *em.end > em.start, p + ".end", "must be after `start`");
+    check(inside(em.center, em.center, s.domain, tol), p + ".center", "lies outside the domain");
+  }
+  for (std::size_t k = 0; k < s.sinks.size(); ++k)
+    for (int d = 0; d < 3; ++d)
+      check(s.sinks[k].min[d] < s.sinks[k].max[d], schema::elementPath("sinks", k), "min must be below max on every axis");
   const std::set<std::string> faces{"-x", "+x", "-y", "+y", "-z", "+z"};
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
     const WallSpec& wall = s.walls[w];

@@ -275,6 +275,33 @@ Object<Scene> buildSceneSchema() {
     return o;
   };
 
+  Object<EmitterSpec> emitter("an opening fluid is poured in through");
+  emitter
+      .choice("shape", &EmitterSpec::shape, {{"disc", EmitterShape::Disc}, {"rectangle", EmitterShape::Rectangle}},
+              {.doc = "The opening: a disc of `radius` or a rectangle of `width` by `height`."})
+      .vector3("center", &EmitterSpec::center, {.unit = "m", .doc = "Centre of the opening.", .required = true})
+      .vector3("direction", &EmitterSpec::direction,
+               {.doc = "The way the fluid leaves the opening, its normal (any length but zero)."})
+      .number("radius", &EmitterSpec::radius, {.unit = "m", .doc = "Disc: radius.", .min = 0})
+      .number("width", &EmitterSpec::width, {.unit = "m", .doc = "Rectangle: width.", .min = 0})
+      .number("height", &EmitterSpec::height, {.unit = "m", .doc = "Rectangle: height, along `up`.", .min = 0})
+      .vector3("up", &EmitterSpec::up, {.doc = "Rectangle: the direction of its height (made perpendicular to `direction`)."})
+      .number("speed", &EmitterSpec::speed,
+              {.unit = "m/s",
+               .doc = "Speed U of the emitted fluid: the volume rate is the opening's area times U (layers of the "
+                      "lattice, points closer than 0.9 spacings to fluid already there skipped).",
+               .min = 0,
+               .minExclusive = true,
+               .required = true})
+      .numbers("fractions", &EmitterSpec::fractions,
+               {.doc = "Volume fraction of each phase of the emitted fluid; they sum to 1.", .min = 0, .max = 1,
+                .required = true})
+      .number("start", &EmitterSpec::start, {.unit = "s", .doc = "When the emitter opens.", .min = 0})
+      .number("end", &EmitterSpec::end, {.unit = "s", .doc = "When it closes (unset: never).", .min = 0});
+  Object<SinkSpec> sink("a box whose fluid is removed");
+  sink.vector3("min", &SinkSpec::min, {.unit = "m", .doc = "Lower corner.", .required = true})
+      .vector3("max", &SinkSpec::max, {.unit = "m", .doc = "Upper corner.", .required = true});
+
   Object<InitialSpec> initial("how the fluid starts");
   initial
       .boolean("fit_to_walls", &InitialSpec::fitToWalls,
@@ -285,7 +312,16 @@ Object<Scene> buildSceneSchema() {
       .boolean("hydrostatic", &InitialSpec::hydrostatic,
                {.doc = "Each column of fluid is compressed along gravity so that its density is the hydrostatic one "
                        "of its depth (Tait's equation inverted), as engineering SPH codes start: the fluid begins at "
-                       "rest instead of with a pressure shock (false: every particle at the rest spacing)."});
+                       "rest instead of with a pressure shock (false: every particle at the rest spacing)."})
+      .number("settle", &InitialSpec::settle,
+              {.unit = "s",
+               .doc = "Simulated time the fluid settles for before t = 0, the phases held in place: first 300 "
+                      "steps of a tenth of the time step, strongly damped (particles that a fill cut from the "
+                      "lattice starts too close to a curved wall are pushed off it), then this long at the time "
+                      "step, its velocities damped by e every 30 ms (it flows into the gaps beside the wall); then "
+                      "set to rest. Default: 0.3 s where a fluid region is a shape, none for boxes (fitted to "
+                      "their walls); 0: no settling.",
+               .min = 0});
 
   Object<OutputSpec> output("what a run writes");
   output.strings("formats", &OutputSpec::formats,
@@ -309,9 +345,7 @@ Object<Scene> buildSceneSchema() {
                    {"mesh", fluidShape("mesh", "fluid filling a closed mesh")}},
                   {.doc = "Fluid regions: boxes, fitted to the walls they touch, or shapes, filled with the lattice "
                           "points inside them (and inside the domain) but for those closer than 0.9 spacings to a wall "
-                          "particle.",
-                   .minItems = 1,
-                   .required = true})
+                          "particle. May be empty where emitters bring the fluid."})
       .taggedList("walls", &Scene::walls, &WallSpec::type,
                   {{"tank", tank},
                    {"solid_box", solid},
@@ -321,7 +355,13 @@ Object<Scene> buildSceneSchema() {
                    {"mesh", wallShape("mesh", "a wall given by a closed triangle mesh (OBJ)")}},
                   {.doc = "Walls sampled with boundary particles: boxes on the lattice, shapes with `layers` layers "
                           "of samples spread evenly over their surfaces, no hole wider than the spacing "
-                          "(geometry/shell_sampling.hpp). The preview renderer outlines boxes only."})
+                          "(geometry/shell_sampling.hpp). The preview renderer draws boxes as outlines and shapes as glass."})
+      .list("emitters", &Scene::emitters, emitter,
+            {.doc = "Openings that pour fluid in; stats.csv counts the particles `emitted`, and the volume "
+                    "accounting adds their volume."})
+      .list("sinks", &Scene::sinks, sink,
+            {.doc = "Boxes that take fluid out; stats.csv counts the particles `removed` (with those leaving the "
+                    "domain), and the volume accounting subtracts their volume."})
       .object("initial", &Scene::initial, initial, {.doc = "How the fluid starts."})
       .object("output", &Scene::output, output, {.doc = "Output."});
   return scene;
