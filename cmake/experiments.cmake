@@ -13,4 +13,5 @@ target_link_libraries(mixsph_app PUBLIC mixsph_experiments)
 
 if(MIXSPH_BUILD_TESTS)
   mixsph_test(test_validation physics ${PROJECT_SOURCE_DIR}/tests/test_validation.cpp)
+  mixsph_test(test_mixing physics ${PROJECT_SOURCE_DIR}/tests/test_mixing.cpp)
 endif()

@@ -358,7 +358,9 @@ void table1Experiment(const ExperimentOptions& o) {
                                 {"transport, no fix", "transport", {"model.transport.correction=none"}, "13.03"},
                                 {"transport, old fix", "transport", {"model.transport.correction=old"}, "13.10"},
                                 {"unmixing", "unmixing", {}, "23.27 (6.01, 14.11)"},
-                                {"unmixing, old model", "unmixing", {"model.type=equilibrium"}, "19.71"}};
+                                {"unmixing, old model", "unmixing", {"model.type=equilibrium"}, "19.71"},
+                                {"fast mixing", "fast_mixing", {}, "27.82 (6.71, 17.57)"},
+                                {"fast mixing, stirred", "fast_mixing_stirred", {}, ""}};
   const BenchSettings settings{o.quick ? 10 : 50, o.quick ? 2 : 10, 0, o.policy};
   Table table;
   table.columns = {"N",           "dt_ms",        "neighbors_ms", "density_ms",

@@ -75,7 +75,7 @@ void mixingExperiment(const ExperimentOptions& o) {
   history.write(csv);
   Plot plot{"Mixing of two blocks (800 and 1000 kg/m^3)",
             "time (s)",
-            "variance of alpha_light / its start",
+            "variance of the light fraction / its start",
             false,
             {{csv, 1, 4, "left alone"}, {csv, 1, 5, "stirred by a moving glass plate"}}};
   const bool drew = drawPlot(plot, path(o, "mixing.png"));
