@@ -174,6 +174,18 @@ TEST(Shapes, BadShapesAreRefusedNamingTheWallAndTheReason) {
   EXPECT_NE(crossing.find("crosses itself"), std::string::npos) << crossing;
   const std::string side = errorOf(kGlass, {"walls[0].side=\"middle\""});
   EXPECT_NE(side.find("walls[0].side"), std::string::npos) << side;
+  const std::string one = errorOf(kGlass, {R"(walls[0].profile=[{"r":0.03,"h":0}])"});
+  EXPECT_NE(one.find("walls[0].profile"), std::string::npos) << one;
+  const std::string axis = errorOf(kGlass, {R"(fluid[0].profile=[{"r":0.03,"h":0},{"r":-0.01,"h":0.03}])"});
+  EXPECT_NE(axis.find("fluid[0].profile[1].r"), std::string::npos) << axis;
+  // A tetrahedron with a face missing does not bound a solid: no inside to fill.
+  const std::string open = test::testPath("open.obj");
+  std::ofstream(open) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n";
+  schema::Json doc = schema::Json::parse(kGlass);
+  doc["fluid"][0] = {{"type", "mesh"}, {"file", open}, {"scale", {0.05, 0.05, 0.05}}, {"fractions", {0.5, 0.5}}};
+  const std::string openFill = errorOf(doc.dump(), {});
+  EXPECT_NE(openFill.find("fluid[0]"), std::string::npos) << openFill;
+  EXPECT_NE(openFill.find("not closed"), std::string::npos) << openFill;
   const std::string empty = errorOf(kGlass, {"fluid[0].translate=[1,1,1]"});
   EXPECT_NE(empty.find("fluid[0]"), std::string::npos) << empty;
   EXPECT_NE(empty.find("holds no particle"), std::string::npos) << empty;
