@@ -20,17 +20,6 @@ double distance(const Vec3d& a, const Vec3d& b) {
   return norm(a - b);
 }
 
-std::string errorOf(const std::string& json, const std::vector<std::string>& set) {
-  try {
-    schema::Json doc = schema::Json::parse(json);
-    for (const auto& o : set) applyOverride(doc, o);
-    Simulation sim(readScene(doc, "s.json"), "s.json");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 // A tank 0.2 x 0.15 x 0.1 m with fluid 0.06 m deep on both sides of a paddle across it, at
 // s = 0.005 m.
 const char* kPaddle = R"({
@@ -130,9 +119,7 @@ TEST(MovingWalls, APaddlePushesTheFluidAlongItsMotion) {
       set = {"walls[1].motion={\"type\":\"keyframes\",\"interpolation\":\"linear\",\"keyframes\":[{\"time\":0},"
              "{\"time\":0.2,\"translate\":[" +
              std::to_string(dx) + ",0,0]}]}"};
-    schema::Json doc = schema::Json::parse(kPaddle);
-    for (const auto& o : set) applyOverride(doc, o);
-    Simulation sim(readScene(doc, "paddle"), "paddle");
+    Simulation sim(test::sceneFromJson(kPaddle, set, "paddle"), "paddle");
     EXPECT_EQ(sim.solver().walls().moves(), dx != 0);
     EXPECT_EQ(sim.energyInput(), dx != 0);
     while (sim.solver().time() < 0.2 - 1e-9) sim.solver().step();
@@ -171,11 +158,11 @@ TEST(MovingWalls, ATurningCanDragsItsFluidRoundOnlyWithFriction) {
 }
 
 TEST(MovingWalls, BadMotionsAreRefusedNamingTheField) {
-  EXPECT_NE(errorOf(kPaddle, {"walls[1].motion={\"type\":\"keyframes\",\"keyframes\":[{\"time\":1},{\"time\":0.5}]}"})
+  EXPECT_NE(test::inputErrorOf(kPaddle, {"walls[1].motion={\"type\":\"keyframes\",\"keyframes\":[{\"time\":1},{\"time\":0.5}]}"})
                 .find("walls[1].motion.keyframes[1].time: keyframes out of time order"),
             std::string::npos);
-  EXPECT_NE(errorOf(kPaddle, {"walls[1].motion={\"type\":\"keyframes\"}"}).find("walls[1].motion.keyframes"),
+  EXPECT_NE(test::inputErrorOf(kPaddle, {"walls[1].motion={\"type\":\"keyframes\"}"}).find("walls[1].motion.keyframes"),
             std::string::npos);
-  EXPECT_NE(errorOf(kPaddle, {"walls[1].motion={\"type\":\"periodic\"}"}).find("walls[1].motion"), std::string::npos);
-  EXPECT_NE(errorOf(kPaddle, {"walls[1].motion={\"type\":\"spin\"}"}).find("walls[1].motion.type"), std::string::npos);
+  EXPECT_NE(test::inputErrorOf(kPaddle, {"walls[1].motion={\"type\":\"periodic\"}"}).find("walls[1].motion"), std::string::npos);
+  EXPECT_NE(test::inputErrorOf(kPaddle, {"walls[1].motion={\"type\":\"spin\"}"}).find("walls[1].motion.type"), std::string::npos);
 }

@@ -50,17 +50,6 @@ std::string bunnyScene(const std::string& file) {
 })";
 }
 
-std::string errorOf(const std::string& json, const std::vector<std::string>& set) {
-  try {
-    schema::Json doc = schema::Json::parse(json);
-    for (const auto& o : set) applyOverride(doc, o);
-    Simulation sim(readScene(doc, "s.json"), "s.json");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 }  // namespace
 
 // How long the fills are watched: 0.4 s in the default suite, the issue's 2 s under `slow`.
@@ -107,9 +96,8 @@ double closestPair(const MixtureSolver& s) {
 }
 
 TEST(Shapes, AGlassFilledAtRestStaysAtRest) {
-  schema::Json doc = schema::Json::parse(kGlass);
-  doc["initial"] = {{"settle", 0}};  // the fill as cut from the lattice, before it settles
-  const Simulation cut(readScene(doc, "glass"), "glass");
+  // The fill as cut from the lattice, before it settles.
+  const Simulation cut(test::sceneFromJson(kGlass, {"initial.settle=0"}, "glass"), "glass");
   EXPECT_GT(closestPair(cut.solver()), 0.9 * 0.005);
   Simulation sim(test::sceneFromJson(kGlass), "glass");
   MixtureSolver& s = sim.solver();
@@ -165,28 +153,28 @@ TEST(Shapes, AMeshIsFoundBesideTheSceneFile) {
 }
 
 TEST(Shapes, BadShapesAreRefusedNamingTheWallAndTheReason) {
-  const std::string missing = errorOf(bunnyScene("/nonexistent/bunny.obj"), {});
+  const std::string missing = test::inputErrorOf(bunnyScene("/nonexistent/bunny.obj"), {});
   EXPECT_NE(missing.find("walls[0]"), std::string::npos) << missing;
   EXPECT_NE(missing.find("/nonexistent/bunny.obj"), std::string::npos) << missing;
   const std::string crossing =
-      errorOf(kGlass, {R"(walls[0].profile=[{"r":0,"h":0},{"r":0.04,"h":0},{"r":0.01,"h":0.05},{"r":0.04,"h":0.01}])"});
+      test::inputErrorOf(kGlass, {R"(walls[0].profile=[{"r":0,"h":0},{"r":0.04,"h":0},{"r":0.01,"h":0.05},{"r":0.04,"h":0.01}])"});
   EXPECT_NE(crossing.find("walls[0]"), std::string::npos) << crossing;
   EXPECT_NE(crossing.find("crosses itself"), std::string::npos) << crossing;
-  const std::string side = errorOf(kGlass, {"walls[0].side=\"middle\""});
+  const std::string side = test::inputErrorOf(kGlass, {"walls[0].side=\"middle\""});
   EXPECT_NE(side.find("walls[0].side"), std::string::npos) << side;
-  const std::string one = errorOf(kGlass, {R"(walls[0].profile=[{"r":0.03,"h":0}])"});
+  const std::string one = test::inputErrorOf(kGlass, {R"(walls[0].profile=[{"r":0.03,"h":0}])"});
   EXPECT_NE(one.find("walls[0].profile"), std::string::npos) << one;
-  const std::string axis = errorOf(kGlass, {R"(fluid[0].profile=[{"r":0.03,"h":0},{"r":-0.01,"h":0.03}])"});
+  const std::string axis = test::inputErrorOf(kGlass, {R"(fluid[0].profile=[{"r":0.03,"h":0},{"r":-0.01,"h":0.03}])"});
   EXPECT_NE(axis.find("fluid[0].profile[1].r"), std::string::npos) << axis;
   // A tetrahedron with a face missing does not bound a solid: no inside to fill.
   const std::string open = test::testPath("open.obj");
   std::ofstream(open) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n";
   schema::Json doc = schema::Json::parse(kGlass);
   doc["fluid"][0] = {{"type", "mesh"}, {"file", open}, {"scale", {0.05, 0.05, 0.05}}, {"fractions", {0.5, 0.5}}};
-  const std::string openFill = errorOf(doc.dump(), {});
+  const std::string openFill = test::inputErrorOf(doc.dump(), {});
   EXPECT_NE(openFill.find("fluid[0]"), std::string::npos) << openFill;
   EXPECT_NE(openFill.find("not closed"), std::string::npos) << openFill;
-  const std::string empty = errorOf(kGlass, {"fluid[0].translate=[1,1,1]"});
+  const std::string empty = test::inputErrorOf(kGlass, {"fluid[0].translate=[1,1,1]"});
   EXPECT_NE(empty.find("fluid[0]"), std::string::npos) << empty;
   EXPECT_NE(empty.find("holds no particle"), std::string::npos) << empty;
 }
@@ -218,9 +206,9 @@ TEST(Shapes, APlaneSplitsAFillIntoTwoColours) {
     EXPECT_GT(below, 0u);
     EXPECT_LT(below, s.particleCount());
   }
-  const std::string both = errorOf(kGlass, {"fluid[0].fractions_below=[1,0]", "fluid[0].fractions_above=[0,1]"});
+  const std::string both = test::inputErrorOf(kGlass, {"fluid[0].fractions_below=[1,0]", "fluid[0].fractions_above=[0,1]"});
   EXPECT_NE(both.find("not both"), std::string::npos) << both;
-  const std::string sum = errorOf(kGlass, {"fluid[0].fractions=[]", "fluid[0].fractions_below=[1,0]",
+  const std::string sum = test::inputErrorOf(kGlass, {"fluid[0].fractions=[]", "fluid[0].fractions_below=[1,0]",
                                            "fluid[0].fractions_above=[0.5,0.6]"});
   EXPECT_NE(sum.find("fluid[0].fractions_above: must sum to 1"), std::string::npos) << sum;
 }

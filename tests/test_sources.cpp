@@ -28,21 +28,8 @@ const char* kPour = R"({
   "walls": [ {"type": "tank", "min": [0, 0, 0], "max": [0.4, 0.5, 0.4]} ]
 })";
 
-std::string errorOf(const std::string& json, const std::vector<std::string>& set) {
-  try {
-    schema::Json doc = schema::Json::parse(json);
-    for (const auto& o : set) applyOverride(doc, o);
-    Simulation sim(readScene(doc, "s.json"), "s.json");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 Simulation pour(const std::vector<std::string>& set) {
-  schema::Json doc = schema::Json::parse(kPour);
-  for (const auto& o : set) applyOverride(doc, o);
-  return Simulation(readScene(doc, "pour"), "pour");
+  return Simulation(test::sceneFromJson(kPour, set, "pour"), "pour");
 }
 
 }  // namespace
@@ -108,12 +95,12 @@ TEST(Emitters, AnEmitterUnderFluidEmitsNothing) {
 }
 
 TEST(Emitters, BadEmittersAreRefusedNamingTheField) {
-  EXPECT_NE(errorOf(kPour, {"emitters[0].direction=[0,0,0]"}).find("emitters[0].direction: must not be zero"),
+  EXPECT_NE(test::inputErrorOf(kPour, {"emitters[0].direction=[0,0,0]"}).find("emitters[0].direction: must not be zero"),
             std::string::npos);
-  EXPECT_NE(errorOf(kPour, {"emitters[0].radius=0"}).find("emitters[0].radius"), std::string::npos);
-  EXPECT_NE(errorOf(kPour, {"emitters[0].shape=\"rectangle\""}).find("emitters[0].width"), std::string::npos);
-  EXPECT_NE(errorOf(kPour, {"emitters[0].fractions=[1]"}).find("emitters[0].fractions"), std::string::npos);
-  EXPECT_NE(errorOf(kPour, {"emitters[0].start=1", "emitters[0].end=0.5"}).find("emitters[0].end"), std::string::npos);
-  EXPECT_NE(errorOf(kPour, {"emitters=[]"}).find("fluid: the scene has no fluid"), std::string::npos);
-  EXPECT_NE(errorOf(kPour, {"sinks=[{\"min\":[0,0,0],\"max\":[0,1,1]}]"}).find("sinks[0]"), std::string::npos);
+  EXPECT_NE(test::inputErrorOf(kPour, {"emitters[0].radius=0"}).find("emitters[0].radius"), std::string::npos);
+  EXPECT_NE(test::inputErrorOf(kPour, {"emitters[0].shape=\"rectangle\""}).find("emitters[0].width"), std::string::npos);
+  EXPECT_NE(test::inputErrorOf(kPour, {"emitters[0].fractions=[1]"}).find("emitters[0].fractions"), std::string::npos);
+  EXPECT_NE(test::inputErrorOf(kPour, {"emitters[0].start=1", "emitters[0].end=0.5"}).find("emitters[0].end"), std::string::npos);
+  EXPECT_NE(test::inputErrorOf(kPour, {"emitters=[]"}).find("fluid: the scene has no fluid"), std::string::npos);
+  EXPECT_NE(test::inputErrorOf(kPour, {"sinks=[{\"min\":[0,0,0],\"max\":[0,1,1]}]"}).find("sinks[0]"), std::string::npos);
 }

@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "boundaries/particle_walls.hpp"
+#include "core/error.hpp"
+#include "io/simulation.hpp"
 #include "mixture/diagnostics.hpp"
 #include "mixture/mixture_solver.hpp"
 #include "scene/scene_builder.hpp"
@@ -29,8 +31,23 @@ inline std::string binary() {
   return MIXSPH_BINARY;
 }
 
-inline Scene sceneFromJson(const std::string& text) {
-  return readScene(schema::Json::parse(text), "test scene");
+// A scene from JSON text with overrides ("path=value", as --set), validated.
+inline Scene sceneFromJson(const std::string& text, const std::vector<std::string>& overrides = {},
+                           const std::string& name = "test scene") {
+  schema::Json doc = schema::Json::parse(text);
+  for (const std::string& o : overrides) applyOverride(doc, o);
+  return readScene(doc, name);
+}
+
+// The message of the InputError that loading and building the scene throws ("s.json: PATH:
+// ..."), or "" if it builds.
+inline std::string inputErrorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    Simulation sim(sceneFromJson(text, overrides, "s.json"), "s.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 inline Scene sceneFile(const std::string& relative, const std::vector<std::string>& overrides = {}) {
