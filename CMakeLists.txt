@@ -76,6 +76,7 @@ target_link_libraries(mixsph_particles PUBLIC mixsph_core)
 # Shapes (primitives, solids of revolution, OBJ meshes) and their sampling into fluid lattices
 # and wall shells. tinyobjloader stays inside (src/geometry/obj_file.cpp).
 find_package(tinyobjloader REQUIRED)
+find_package(PNG REQUIRED)
 add_library(mixsph_geometry STATIC src/geometry/transform.cpp src/geometry/shape.cpp src/geometry/primitives.cpp
                                    src/geometry/transformed_shape.cpp src/geometry/revolution_shape.cpp
                                    src/geometry/obj_file.cpp src/geometry/mesh_topology.cpp
@@ -96,12 +97,19 @@ target_link_libraries(mixsph_transport PUBLIC mixsph_neighbors mixsph_particles)
 
 add_library(mixsph_mixture STATIC src/mixture/mixture_solver.cpp src/mixture/density_pressure.cpp
                                   src/mixture/pair_forces.cpp src/mixture/phase_velocities.cpp
-                                  src/mixture/diagnostics.cpp src/mixture/fluid_sources.cpp)
+                                  src/mixture/diagnostics.cpp src/mixture/fluid_sources.cpp
+                                  src/mixture/phase_control.cpp)
 target_link_libraries(mixsph_mixture PUBLIC mixsph_transport mixsph_boundaries mixsph_particles)
 
+# Controls of individual phases (SPEC section 5): far field, control particles, image
+# patterns, prescribed phase velocities, filters.
+add_library(mixsph_control STATIC src/control/region.cpp src/control/pattern_field.cpp
+                                  src/control/control_particles.cpp src/control/phase_controls.cpp)
+target_link_libraries(mixsph_control PUBLIC mixsph_mixture mixsph_geometry PRIVATE PNG::PNG)
+
 add_library(mixsph_scene STATIC src/scene/schema.cpp src/scene/scene_schema.cpp src/scene/scene_loader.cpp
-                                src/scene/scene_builder.cpp src/scene/initial_fluid.cpp)
-target_link_libraries(mixsph_scene PUBLIC mixsph_mixture mixsph_geometry nlohmann_json::nlohmann_json)
+                                src/scene/scene_builder.cpp src/scene/control_builder.cpp src/scene/initial_fluid.cpp)
+target_link_libraries(mixsph_scene PUBLIC mixsph_mixture mixsph_control mixsph_geometry nlohmann_json::nlohmann_json)
 
 add_library(mixsph_io STATIC src/io/gnuplot.cpp src/io/id_order.cpp src/io/ply_writer.cpp src/io/scene_bench.cpp src/io/stats_writer.cpp src/io/run_output.cpp src/io/simulation.cpp
                              src/io/atomic_file.cpp src/io/energy_watch.cpp)

@@ -17,19 +17,20 @@ int benchCommand(const BenchArgs& args) {
 
   schema::Json rows = schema::Json::array();
   if (!args.json)
-    std::printf("%-22s %9s %8s %7s %12s %10s %11s %12s %11s %13s %10s\n", "case", "N", "spacing", "dt_ms",
-                "neighbors_ms", "density_ms", "momentum_ms", "transport_ms", "ms_per_step", "sec_per_frame",
-                "bytes/ptcl");
+    std::printf("%-22s %9s %8s %7s %12s %10s %11s %12s %10s %11s %13s %10s\n", "case", "N", "spacing", "dt_ms",
+                "neighbors_ms", "density_ms", "momentum_ms", "transport_ms", "control_ms", "ms_per_step",
+                "sec_per_frame", "bytes/ptcl");
   const BenchSettings settings{args.steps, args.warmup, args.from, ExecutionPolicy{args.threads}};
   for (std::size_t s = 0; s < scenes.size(); ++s) {
     const schema::Json row = benchScene(scenes[s], args.scenes[s], settings);
     if (args.json) {
       rows.push_back(row);
     } else {
-      std::printf("%-22s %9.0f %8.4g %7.3g %12.2f %10.2f %11.2f %12.2f %11.2f %13.2f %10.0f\n",
+      std::printf("%-22s %9.0f %8.4g %7.3g %12.2f %10.2f %11.2f %12.2f %10.2f %11.2f %13.2f %10.0f\n",
                   row["case"].get<std::string>().c_str(), row["N"].get<double>(), row["spacing"].get<double>(),
                   row["dt_ms"].get<double>(), row["neighbors_ms"].get<double>(), row["density_ms"].get<double>(),
-                  row["momentum_ms"].get<double>(), row["transport_ms"].get<double>(), row["ms_per_step"].get<double>(),
+                  row["momentum_ms"].get<double>(), row["transport_ms"].get<double>(), row["control_ms"].get<double>(),
+                  row["ms_per_step"].get<double>(),
                   row["sec_per_frame"].get<double>(), row["peak_rss_bytes_per_particle"].get<double>());
       std::fflush(stdout);
     }

@@ -55,7 +55,7 @@ TEST(Cli, RunWritesStatisticsFramesAndSummary) {
   EXPECT_EQ(header,
             "frame,step,time,n_fluid,dt,max_speed,mean_density_error,max_density_error,kinetic_energy,"
             "potential_energy,volume_0,volume_rel_error_0,min_alpha_0,volume_1,volume_rel_error_1,min_alpha_1,"
-            "ms_neighbors,ms_density,ms_momentum,ms_transport,ms_step,corrected_particles,clamped_particles,emitted,removed");
+            "ms_neighbors,ms_density,ms_momentum,ms_transport,ms_step,corrected_particles,clamped_particles,emitted,removed,ms_control");
   int rows = 0;
   while (std::getline(stats, row)) ++rows;
   // 100 steps of 0.1 ms at 400 frames/s: frame 0 and four more.

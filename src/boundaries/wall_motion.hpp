@@ -58,6 +58,8 @@ class RigidMotion {
   RigidState state(double t) const;
   // The pose alone.
   void pose(double t, Mat3d& R, Vec3d& c) const;
+  // Whether it never moves (the default motion).
+  bool still() const { return kind_ == Kind::Still; }
 
  private:
   enum class Kind { Still, Linear, Smooth, Periodic };

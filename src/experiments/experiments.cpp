@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/experiment_support.hpp"
+#include "experiments/control.hpp"
 #include "experiments/mixing.hpp"
 #include "experiments/walls.hpp"
 #include "experiments/validation.hpp"
@@ -411,6 +412,9 @@ const std::vector<Experiment>& experiments() {
       {"mixing", "two blocks of 800 and 1000 kg/m^3 left alone and stirred by a moving wall: variance of alpha over "
                  "time (Fig. 8)",
        mixingExperiment},
+      {"control", "the control scenes: bunny transport, shape control (red within h of the sphere), pattern "
+                  "(correlation with the image), filtration (red above, green below the filter) (Fig. 6, 7, 12, 1)",
+       controlExperiment},
       {"table1", "mixsph bench over the shipped scenes, as the paper's Table 1", table1Experiment},
   };
   return all;

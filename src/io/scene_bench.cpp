@@ -34,7 +34,7 @@ schema::Json benchScene(const Scene& scene, const std::string& source, const Ben
   MixtureSolver& solver = sim.solver();
   while (solver.time() + 0.5 * solver.params().timeStep < settings.from) solver.step();
   for (int i = 0; i < settings.warmup; ++i) solver.step();
-  std::vector<double> nb, de, mo, tr, st;
+  std::vector<double> nb, de, mo, tr, st, co;
   for (int i = 0; i < settings.steps; ++i) {
     solver.step();
     const StageTimes& t = solver.lastStepTimes();
@@ -43,6 +43,7 @@ schema::Json benchScene(const Scene& scene, const std::string& source, const Ben
     mo.push_back(t.momentum);
     tr.push_back(t.transport);
     st.push_back(t.step);
+    co.push_back(t.control);
   }
   const double n = solver.particleCount();
   const double msStep = median(st);
@@ -56,6 +57,7 @@ schema::Json benchScene(const Scene& scene, const std::string& source, const Ben
           {"density_ms", median(de)},
           {"momentum_ms", median(mo)},
           {"transport_ms", median(tr)},
+          {"control_ms", median(co)},
           {"ms_per_step", msStep},
           {"sec_per_frame", msStep * double(stepsPerFrame(sim.scene())) / 1e3},
           {"steps_per_frame", stepsPerFrame(sim.scene())},

@@ -18,7 +18,8 @@ struct BenchSettings {
 
 // Samples the scene, steps it to `from`, takes `warmup` untimed steps, then times `steps`
 // steps. Returns one Table 1 row: case, N, boundary_particles, spacing, dt_ms, the medians of
-// neighbors_ms, density_ms, momentum_ms, transport_ms and ms_per_step, sec_per_frame, the
+// neighbors_ms, density_ms, momentum_ms, transport_ms, control_ms (the controls' part of
+// momentum_ms) and ms_per_step, sec_per_frame, the
 // growth of the process's peak memory while the scene ran (peak_rss_bytes_per_particle; 0 if
 // an earlier, larger scene of the same process set the peak), the solver's own allocation
 // (solver_bytes_per_particle), threads, precision and native_tuning.

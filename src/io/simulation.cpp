@@ -17,7 +17,7 @@ Simulation::Simulation(Scene scene, std::string source, ExecutionPolicy policy)
     : scene_(std::move(scene)), source_(std::move(source)) {
   solver_ = makeSolver(scene_, source_, policy);
   volume0_ = diagnose(*solver_).volume;
-  energyInput_ = solver_->walls().moves() || !solver_->emitters().empty();
+  energyInput_ = solver_->walls().moves() || !solver_->emitters().empty() || !solver_->controls().empty();
 }
 
 std::uint64_t Simulation::totalSteps(const RunLimits& limits) const {
@@ -107,11 +107,7 @@ RunResult Simulation::run(const RunLimits& limits, RunOutput* output, ProgressSi
       if ((s + 1) % perFrame == 0 || last) {
         StageTimes mean = frameSum;
         const double inv = 1.0 / double(frameSteps);
-        mean.neighbors *= inv;
-        mean.density *= inv;
-        mean.momentum *= inv;
-        mean.transport *= inv;
-        mean.step *= inv;
+        mean *= inv;
         emit(record(++frame, mean, minAlpha, corrected * inv, clamped * inv));
         corrected = clamped = 0;
         frameSum = {};
@@ -135,11 +131,7 @@ RunResult Simulation::run(const RunLimits& limits, RunOutput* output, ProgressSi
   if (result.steps > 0) {
     const double inv = 1.0 / double(result.steps);
     result.meanMs = runSum;
-    result.meanMs.neighbors *= inv;
-    result.meanMs.density *= inv;
-    result.meanMs.momentum *= inv;
-    result.meanMs.transport *= inv;
-    result.meanMs.step *= inv;
+    result.meanMs *= inv;
   }
   if (output) output->writeSummary(summary(result));
   return result;
@@ -176,7 +168,8 @@ schema::Json Simulation::summary(const RunResult& result) const {
                       {"density", result.meanMs.density},
                       {"momentum", result.meanMs.momentum},
                       {"transport", result.meanMs.transport},
-                      {"step", result.meanMs.step}};
+                      {"step", result.meanMs.step},
+                      {"control", result.meanMs.control}};
   j["max_volume_rel_error"] = errors;
   // Kinetic + potential (J, stats.csv's columns): the first and last frame's, and the largest
   // growth over the first in % of the reference energy (io/energy_watch.hpp).

@@ -62,9 +62,9 @@ class Simulation {
   // summary.json for a finished (or failed) run.
   schema::Json summary(const RunResult& result) const;
 
-  // Whether something puts energy into the fluid (inflow, moving walls), so that its total energy
+  // Whether something puts energy into the fluid (inflow, moving walls, controls), so that its total energy
   // may rightly grow and run() does not warn when it does: set for scenes with moving walls or
-  // emitters.
+  // emitters or controls.
   bool energyInput() const { return energyInput_; }
   void setEnergyInput(bool on) { energyInput_ = on; }
 

@@ -12,7 +12,7 @@ std::string StatsWriter::header(Index phases) {
     const std::string s = std::to_string(k);
     h += ",volume_" + s + ",volume_rel_error_" + s + ",min_alpha_" + s;
   }
-  h += ",ms_neighbors,ms_density,ms_momentum,ms_transport,ms_step,corrected_particles,clamped_particles,emitted,removed";
+  h += ",ms_neighbors,ms_density,ms_momentum,ms_transport,ms_step,corrected_particles,clamped_particles,emitted,removed,ms_control";
   return h;
 }
 
@@ -31,7 +31,8 @@ void StatsWriter::write(const FrameRecord& r) {
          << r.minAlpha[k];
   out_ << std::setprecision(5) << ',' << r.msPerStep.neighbors << ',' << r.msPerStep.density << ','
        << r.msPerStep.momentum << ',' << r.msPerStep.transport << ',' << r.msPerStep.step << ',' << std::setprecision(6)
-       << r.correctedParticles << ',' << r.clampedParticles << ',' << r.emitted << ',' << r.removed << '\n';
+       << r.correctedParticles << ',' << r.clampedParticles << ',' << r.emitted << ',' << r.removed << ','
+       << std::setprecision(5) << r.msPerStep.control << '\n';
   out_.flush();
   if (!out_) throw std::runtime_error("cannot write " + path_ + " (disk full?)");
 }

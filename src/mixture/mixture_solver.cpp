@@ -85,6 +85,12 @@ MixtureSolver::MixtureSolver(const SolverParams& params, PhaseTable phases, Init
 }
 
 void MixtureSolver::step() {
+  if (const std::optional<Vec3d> held = heldVelocity()) {
+    stepHeld(*held);
+    return;
+  }
+  heldLast_ = false;
+  controlMs_ = 0;
   Stopwatch total;
   StageTimes t;
   {
@@ -109,8 +115,104 @@ void MixtureSolver::step() {
   }
   ++steps_;
   t.step = total.milliseconds();
+  t.control = controlMs_;
   times_ = t;
   checkHealth();
+}
+
+void MixtureSolver::addControl(std::unique_ptr<PhaseControl> control) {
+  if (steps_ > 0) throw std::logic_error("addControl: before the first step");
+  if (control->phase() >= phases_.count()) throw std::invalid_argument("addControl: no such phase");
+  if (control->prescribedVelocity(0) && phases_.count() != 2)
+    throw std::invalid_argument("addControl: a prescribed velocity needs two phases");
+  if (controls_.empty()) fields_.control = store_.add<Vec3>("control", phases_.count(), FieldRole::Scratch);
+  controls_.push_back(std::move(control));
+}
+
+std::optional<Vec3d> MixtureSolver::heldVelocity() const {
+  const double t = time();
+  std::optional<Vec3d> held;
+  for (const auto& c : controls_)
+    if (const std::optional<Vec3d> u = c->prescribedVelocity(t)) {
+      const double w = c->window().weight(t);
+      const double sign = c->phase() == 0 ? 1.0 : -1.0;  // stated for phase 0 below
+      if (c->window().start <= t && t < c->window().end) held = held.value_or(Vec3d{}) + *u * (w * sign);
+    }
+  return held;
+}
+
+void MixtureSolver::stepHeld(const Vec3d& velocity) {
+  // Held in place (static geometry transport, SPEC section 5): the mixture velocity is 0 and
+  // the phase velocities are prescribed, u_0 = (1 - (alpha_0 - alpha_1)) u = 2 alpha_1 u and
+  // u_1 = -2 alpha_0 u, so that alpha_0 u_0 + alpha_1 u_1 = 0 exactly (the paper's
+  // u_1 = -(1 - (alpha_0 - alpha_1)) u as printed would give a mixture velocity of
+  // 2 alpha_1 (alpha_0 - alpha_1) u, against its own u_m = 0). The drift is then alpha_0 u_0.
+  Stopwatch total;
+  StageTimes t;
+  {
+    ScopedTimer s(t.neighbors);
+    // Nothing moves, so the lists of the last held step still hold (but for fluid poured in).
+    if (!heldLast_ || !emitters_.empty() || walls_->moves()) {
+      if (!emitters_.empty()) emitFluid();
+      sortAndFindNeighbors();
+    }
+  }
+  {
+    ScopedTimer s(t.transport);
+    const auto alpha = std::as_const(store_).get(fields_.alpha);
+    const auto uk = store_.get(fields_.uk);
+    const auto u = store_.get(fields_.u);
+    const auto drift = store_.get(fields_.drift);
+    const Vec3 v(velocity);
+    forEachParticle(policy_, store_.size(), [&](Index i) {
+      const Real a0 = alpha[2 * std::size_t(i)], a1 = alpha[2 * std::size_t(i) + 1];
+      uk[2 * std::size_t(i)] = v * (2 * a1);
+      uk[2 * std::size_t(i) + 1] = v * (-2 * a0);
+      u[i] = Vec3{};
+      drift[i] = uk[2 * std::size_t(i)] * a0;
+    });
+    transportPhases();
+    updateFromFractions();
+    forEachParticle(policy_, store_.size(), [&](Index i) { u[i] = Vec3{}; });
+  }
+  ++steps_;
+  heldLast_ = true;
+  t.step = total.milliseconds();
+  times_ = t;
+  checkHealth();
+}
+
+std::span<const Vec3> MixtureSolver::controlAccelerations() {
+  const double t = time();
+  bool active = false;
+  for (const auto& c : controls_) active = active || c->window().weight(t) > 0;
+  if (!active) return {};
+  ScopedTimer timer(controlMs_);
+  const FieldStore& s = store_;
+  const auto accel = store_.get(fields_.control);
+  forEachParticle(policy_, store_.size(), [&](Index i) {
+    for (Index k = 0; k < phases_.count(); ++k) accel[std::size_t(i) * phases_.count() + k] = Vec3{};
+  });
+  ControlState state;
+  state.time = t;
+  state.dt = Real(params_.timeStep);
+  state.phases = phases_.count();
+  state.rhoK = phases_.restDensities();
+  state.threshold = Real(params_.phaseThreshold);
+  state.V0 = Real(params_.restVolume());
+  state.grid = &grid_;
+  state.kernel = &kernel_;
+  state.x = s.get(fields_.x);
+  state.cellStart = sort_.cellStart();
+  state.alpha = s.get(fields_.alpha);
+  state.rhoM = s.get(fields_.rhoM);
+  state.rho = s.get(fields_.rho);
+  state.uk = s.get(fields_.uk);
+  state.f = s.get(fields_.f);
+  state.gravity = Vec3(params_.gravity);
+  for (const auto& c : controls_)
+    if (const double w = c->window().weight(t); w > 0) c->addAcceleration(policy_, state, Real(w), accel);
+  return accel;
 }
 
 void MixtureSolver::sortAndFindNeighbors() {
@@ -243,6 +345,7 @@ void MixtureSolver::updateVelocities() {
   in.separation = Real(params_.separation);
   in.response = Real(params_.equilibriumResponse);
   in.threshold = Real(params_.phaseThreshold);
+  in.control = controlAccelerations();
   // The forces have been gathered, so u can take u^{n+1} in place.
   const PhaseVelocityOutputs out{store_.get(fields_.uk), store_.get(fields_.u), store_.get(fields_.drift)};
   if (params_.model == MixtureModel::Dynamic)

@@ -5,12 +5,14 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "boundaries/boundary_model.hpp"
 #include "core/parallel.hpp"
 #include "kernels/cubic_spline.hpp"
 #include "mixture/fluid_sources.hpp"
+#include "mixture/phase_control.hpp"
 #include "mixture/solver_params.hpp"
 #include "neighbors/cell_sort.hpp"
 #include "neighbors/neighbor_list.hpp"
@@ -41,17 +43,29 @@ struct FluidFields {
   FieldId<Vec3> f;          // (F^p + F^v) / V_i
   FieldId<Vec3> drift;      // alpha_k u_mk of phases 0..K-2 (the last is minus their sum); f's storage if K = 2
   FieldId<Real> alphaNext;  // alpha^{n+1}, K per particle
+  FieldId<Vec3> control;    // a^ctrl_k, K per particle; only once a control is added
 };
 
 // Wall-clock milliseconds of the stages of one step (the paper's Table 1 columns).
+// `control` is the part of momentum spent in the controls of individual phases.
 struct StageTimes {
-  double neighbors = 0, density = 0, momentum = 0, transport = 0, step = 0;
+  double neighbors = 0, density = 0, momentum = 0, transport = 0, step = 0, control = 0;
   StageTimes& operator+=(const StageTimes& o) {
     neighbors += o.neighbors;
     density += o.density;
     momentum += o.momentum;
     transport += o.transport;
     step += o.step;
+    control += o.control;
+    return *this;
+  }
+  StageTimes& operator*=(double f) {
+    neighbors *= f;
+    density *= f;
+    momentum *= f;
+    transport *= f;
+    step *= f;
+    control *= f;
     return *this;
   }
 };
@@ -89,6 +103,14 @@ class MixtureSolver {
   Index sunkParticles() const { return sunk_; }
   const std::vector<double>& emittedVolume() const { return emittedVolume_; }
   const std::vector<double>& removedVolume() const { return removedVolume_; }
+  // Controls of individual phases (SPEC section 5, mixture/phase_control.hpp), before the
+  // first step. While a prescribed-velocity control is active the particles are held in place:
+  // no pressure, viscosity or advection, the transport alone runs with the prescribed phase
+  // velocities (two phases).
+  void addControl(std::unique_ptr<PhaseControl> control);
+  const std::vector<std::unique_ptr<PhaseControl>>& controls() const { return controls_; }
+  // Whether the last step held the particles (a prescribed velocity was active).
+  bool heldLastStep() const { return heldLast_; }
   const StageTimes& lastStepTimes() const { return times_; }
   const TransportReport& lastTransport() const { return transportReport_; }
   // What the phase transport reads, from the current state (step 8; also for the benchmarks and
@@ -118,6 +140,9 @@ class MixtureSolver {
   void sortAndFindNeighbors();       // step 1
   void computeDensityAndPressure();  // steps 2-3
   void computeForces();              // step 4
+  std::span<const Vec3> controlAccelerations();  // a^ctrl for step 5, or empty
+  std::optional<Vec3d> heldVelocity() const;     // the active prescribed velocity, weighted
+  void stepHeld(const Vec3d& velocity);
   void updateVelocities();           // steps 5-6
   void advect();                     // step 7
   void transportPhases();            // step 8
@@ -139,6 +164,9 @@ class MixtureSolver {
   StageTimes times_;
   std::uint64_t steps_ = 0;
   Index initialCount_ = 0, removed_ = 0, emitted_ = 0, sunk_ = 0;
+  std::vector<std::unique_ptr<PhaseControl>> controls_;
+  bool heldLast_ = false;
+  double controlMs_ = 0;  // of the current step
   std::vector<Emitter> emitters_;
   std::vector<Box> sinks_;
   std::vector<Vec3> emitScratch_;

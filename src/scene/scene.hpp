@@ -133,6 +133,52 @@ struct SinkSpec {
   Vec3d min, max;
 };
 
+// A shape of a control: a region's part or a control-particle target (a box by `min` and `max`,
+// or a ShapeSpec); targets also have the time they take over.
+struct ControlShapeSpec : ShapeSpec {
+  std::string type = "box";
+  Vec3d min, max;    // box corners (m)
+  double time = 0;   // targets: from when this shape is the target (s)
+};
+
+struct VelocityKeyframeSpec {
+  double time = 0;  // s
+  Vec3d velocity;   // m/s
+};
+
+enum class ControlSampling { Volume, Surface };
+
+// A control of one phase (control/phase_controls.hpp); which members apply depends on `type`:
+// `attract`, `control_particles`, `pattern`, `prescribed_velocity` or `filter`.
+struct ControlSpec {
+  std::string type = "attract";
+  std::string phase;         // the controlled phase's name
+  Index phaseIndex = 0;      // resolved by the loader
+  double start = 0;          // s
+  std::optional<double> end;  // s; unset: until the run ends
+  double ramp = 0;           // s
+  std::vector<ControlShapeSpec> region;  // union; empty: everywhere (filter: required)
+  double strength = 0;       // k1 (attract), k2 (control_particles, filter), k4 (pattern)
+  // attract:
+  Vec3d center;
+  MotionSpec motion;         // attract: moves the centre; control_particles: the targets
+  // control_particles:
+  std::vector<ControlShapeSpec> targets;
+  ControlSampling sample = ControlSampling::Volume;
+  std::optional<double> spacing;  // of the control particles (m); unset: the particle spacing
+  double k3 = 0.1;
+  double blend = 0;          // s
+  // pattern:
+  std::string image;         // PNG, relative to the scene file
+  Vec3d origin, uAxis{1, 0, 0}, vAxis{0, 0, -1};
+  double width = 0, height = 0, blur = 0;
+  // prescribed_velocity:
+  Vec3d velocity;
+  std::vector<VelocityKeyframeSpec> keyframes;
+  // filter:
+  double drag = 0;           // k_f (1/s)
+};
+
 // How the fluid starts (docs/scene-reference.md, `initial`).
 struct InitialSpec {
   bool fitToWalls = true;   // lattice at the same distance from every wall a fluid box touches
@@ -157,6 +203,7 @@ struct Scene {
   std::vector<WallSpec> walls;
   std::vector<EmitterSpec> emitters;
   std::vector<SinkSpec> sinks;
+  std::vector<ControlSpec> controls;
   InitialSpec initial;
   OutputSpec output;
 };

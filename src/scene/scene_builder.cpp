@@ -17,6 +17,7 @@
 #include "geometry/triangle_mesh.hpp"
 #include "neighbors/cell_sort.hpp"
 #include "neighbors/neighbor_list.hpp"
+#include "scene/control_builder.hpp"
 #include "scene/initial_fluid.hpp"
 #include "scene/schema.hpp"
 
@@ -39,26 +40,6 @@ std::vector<BoxFace> parseFaces(const std::vector<std::string>& names) {
     if (n == "+z") faces.push_back(BoxFace::PlusZ);
   }
   return faces;
-}
-
-// A shape of the scene, placed by its scale, rotation and translation. Throws InputError naming
-// `path` for what the shape's own checks refuse (a bad profile, an open mesh, a zero axis).
-std::unique_ptr<Shape> makeShape(const ShapeSpec& spec, const std::string& type, const std::string& path) {
-  try {
-    const Transform place = Transform::fromParts(spec.scale, spec.rotate.axis, spec.rotate.degrees, spec.translate);
-    if (type == "mesh") return std::make_unique<TriangleMesh>(TriangleMesh::loadObj(spec.file).transformed(place));
-    std::unique_ptr<Shape> local;
-    if (type == "sphere") local = std::make_unique<SphereShape>(spec.center, spec.radius);
-    if (type == "cylinder") local = std::make_unique<CylinderShape>(spec.base, spec.axis, spec.radius, spec.height);
-    if (type == "revolution") {
-      std::vector<ProfilePoint> profile;
-      for (const ProfileSpec& q : spec.profile) profile.push_back({q.r, q.h});
-      local = std::make_unique<RevolutionShape>(std::move(profile), spec.thickness, spec.origin, spec.axis);
-    }
-    return std::make_unique<TransformedShape>(std::move(local), place);
-  } catch (const InputError& e) {
-    throw InputError(path, e.what());
-  }
 }
 
 // For each point, the nearest wall particle closer than `radius` (its index in s.walls), or -1.
@@ -121,6 +102,24 @@ void checkClearOfWalls(const SampledScene& s, const Scene& scene, const std::vec
 }
 
 }  // namespace
+
+std::unique_ptr<Shape> makeShape(const ShapeSpec& spec, const std::string& type, const std::string& path) {
+  try {
+    const Transform place = Transform::fromParts(spec.scale, spec.rotate.axis, spec.rotate.degrees, spec.translate);
+    if (type == "mesh") return std::make_unique<TriangleMesh>(TriangleMesh::loadObj(spec.file).transformed(place));
+    std::unique_ptr<Shape> local;
+    if (type == "sphere") local = std::make_unique<SphereShape>(spec.center, spec.radius);
+    if (type == "cylinder") local = std::make_unique<CylinderShape>(spec.base, spec.axis, spec.radius, spec.height);
+    if (type == "revolution") {
+      std::vector<ProfilePoint> profile;
+      for (const ProfileSpec& q : spec.profile) profile.push_back({q.r, q.h});
+      local = std::make_unique<RevolutionShape>(std::move(profile), spec.thickness, spec.origin, spec.axis);
+    }
+    return std::make_unique<TransformedShape>(std::move(local), place);
+  } catch (const InputError& e) {
+    throw InputError(path, e.what());
+  }
+}
 
 SampledScene sampleScene(const Scene& scene, const std::string& where) {
   SampledScene s;
@@ -319,6 +318,7 @@ std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string&
   }
   for (const SinkSpec& k : scene.sinks) sources.sinks.push_back(Box{k.min, k.max});
   if (!sources.empty()) solver->setSources(sources);
+  addControls(*solver, scene, where);
   return solver;
 }
 

@@ -7,6 +7,7 @@
 
 #include "boundaries/boundary_particles.hpp"
 #include "boundaries/wall_motion.hpp"
+#include "geometry/shape.hpp"
 #include "mixture/mixture_solver.hpp"
 #include "scene/scene.hpp"
 
@@ -18,6 +19,10 @@ struct SampledScene {
   std::vector<Index> wallOf;  // which walls[] entry each wall sample belongs to
   std::vector<Index> blockOf;  // which fluid[] entry each fluid particle belongs to
 };
+
+// A shape of the scene, placed by its scale, rotation and translation. Throws InputError naming
+// `path` for what the shape's own checks refuse (a bad profile, an open mesh, a zero axis).
+std::unique_ptr<Shape> makeShape(const ShapeSpec& spec, const std::string& type, const std::string& path);
 
 // The motion a wall's `motion` describes.
 RigidMotion wallMotion(const MotionSpec& spec);

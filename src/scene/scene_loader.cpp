@@ -66,6 +66,83 @@ std::string boxText(const Vec3d& lo, const Vec3d& hi) {
   return s.str();
 }
 
+std::string timeOrder(double t, double before) {
+  return "out of time order: " + schema::dump(Json(t)) + " s is not after the " + schema::dump(Json(before)) +
+         " s of the one before";
+}
+
+void checkMotion(const MotionSpec& m, const std::string& p) {
+  if (m.type == MotionType::Keyframes) {
+    check(!m.keyframes.empty(), p + ".keyframes", "a keyframed motion needs at least one keyframe");
+    for (std::size_t k = 0; k < m.keyframes.size(); ++k) {
+      const std::string kp = schema::elementPath(p + ".keyframes", k);
+      check(k == 0 || m.keyframes[k].time > m.keyframes[k - 1].time, kp + ".time",
+            "keyframes " + timeOrder(m.keyframes[k].time, k > 0 ? m.keyframes[k - 1].time : 0));
+      check(m.keyframes[k].rotate.degrees == 0 || dot(m.keyframes[k].rotate.axis, m.keyframes[k].rotate.axis) > 0,
+            kp + ".rotate.axis", "must not be zero");
+    }
+  }
+  if (m.type == MotionType::Periodic) {
+    check(m.angularSpeed == 0 || dot(m.axis, m.axis) > 0, p + ".axis", "must not be zero");
+    check(m.angularSpeed != 0 || (m.frequency > 0 && dot(m.amplitude, m.amplitude) > 0), p,
+          "a periodic motion needs an `amplitude` and a `frequency`, or an `angular_speed`");
+  }
+}
+
+// The controls (SPEC section 5): phase names, windows, and what each type needs.
+void validateControls(Scene& s) {
+  const Index K = Index(s.phases.size());
+  std::string names;
+  for (const Phase& ph : s.phases) names += (names.empty() ? "" : ", ") + ph.name;
+  for (std::size_t c = 0; c < s.controls.size(); ++c) {
+    ControlSpec& ctl = s.controls[c];
+    const std::string p = schema::elementPath("controls", c);
+    const auto phase = std::find_if(s.phases.begin(), s.phases.end(), [&](const Phase& ph) { return ph.name == ctl.phase; });
+    check(phase != s.phases.end(), p + ".phase", "unknown phase \"" + ctl.phase + "\"; valid: " + names);
+    ctl.phaseIndex = Index(phase - s.phases.begin());
+    check(!ctl.end || *ctl.end > ctl.start, p + ".end", "must be after `start` (" + schema::dump(Json(ctl.start)) + " s)");
+    check(!ctl.end || 2 * ctl.ramp <= *ctl.end - ctl.start, p + ".ramp",
+          "the fades in and out (2 x ramp) must fit between `start` and `end`");
+    for (std::size_t r = 0; r < ctl.region.size(); ++r) {
+      const ControlShapeSpec& shape = ctl.region[r];
+      if (shape.type != "box") continue;  // shapes: as they are built
+      for (int d = 0; d < 3; ++d)
+        check(shape.min[d] < shape.max[d], schema::elementPath(p + ".region", r),
+              "the region has no volume: min must be below max on every axis");
+    }
+    if (ctl.type == "prescribed_velocity") {
+      check(K == 2, p + ".type",
+            "prescribed_velocity needs exactly two phases (u_1 and u_2 of SPEC section 5); the scene has " +
+                std::to_string(K));
+      for (std::size_t k = 1; k < ctl.keyframes.size(); ++k)
+        check(ctl.keyframes[k].time > ctl.keyframes[k - 1].time, schema::elementPath(p + ".keyframes", k) + ".time",
+              "keyframes " + timeOrder(ctl.keyframes[k].time, ctl.keyframes[k - 1].time));
+      continue;
+    }
+    check(s.solver.model == MixtureModel::Dynamic, p,
+          "forces on one phase need the dynamic model (model.type \"dynamic\"): the equilibrium model has no "
+          "phase velocities to act on");
+    checkMotion(ctl.motion, p + ".motion");
+    if (ctl.type == "control_particles") {
+      for (std::size_t t = 0; t < ctl.targets.size(); ++t) {
+        const ControlShapeSpec& shape = ctl.targets[t];
+        const std::string tp = schema::elementPath(p + ".targets", t);
+        check(t == 0 || shape.time > ctl.targets[t - 1].time, tp + ".time",
+              "targets " + timeOrder(shape.time, t > 0 ? ctl.targets[t - 1].time : 0));
+        if (shape.type == "box")
+          for (int d = 0; d < 3; ++d) check(shape.min[d] < shape.max[d], tp, "min must be below max on every axis");
+      }
+    }
+    if (ctl.type == "pattern") {
+      check(dot(ctl.uAxis, ctl.uAxis) > 0, p + ".u_axis", "must not be zero");
+      const Vec3d u = ctl.uAxis / norm(ctl.uAxis);
+      const Vec3d v = ctl.vAxis - u * dot(ctl.vAxis, u);
+      check(dot(v, v) > 1e-12 * std::max(1.0, dot(ctl.vAxis, ctl.vAxis)), p + ".v_axis",
+            "must not be zero or parallel to `u_axis`");
+    }
+  }
+}
+
 // What no single field can check: relations between values.
 void validateRelations(Scene& s) {
   const Index K = Index(s.phases.size());
@@ -138,23 +215,7 @@ void validateRelations(Scene& s) {
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
     const WallSpec& wall = s.walls[w];
     const std::string p = schema::elementPath("walls", w);
-    const MotionSpec& m = wall.motion;
-    if (m.type == MotionType::Keyframes) {
-      check(!m.keyframes.empty(), p + ".motion.keyframes", "a keyframed motion needs at least one keyframe");
-      for (std::size_t k = 0; k < m.keyframes.size(); ++k) {
-        const std::string kp = schema::elementPath(p + ".motion.keyframes", k);
-        check(k == 0 || m.keyframes[k].time > m.keyframes[k - 1].time, kp + ".time",
-              "keyframes out of time order: " + schema::dump(Json(m.keyframes[k].time)) + " s is not after the " +
-                  schema::dump(Json(m.keyframes[k - 1].time)) + " s of the keyframe before");
-        check(m.keyframes[k].rotate.degrees == 0 || dot(m.keyframes[k].rotate.axis, m.keyframes[k].rotate.axis) > 0,
-              kp + ".rotate.axis", "must not be zero");
-      }
-    }
-    if (m.type == MotionType::Periodic) {
-      check(m.angularSpeed == 0 || dot(m.axis, m.axis) > 0, p + ".motion.axis", "must not be zero");
-      check(m.angularSpeed != 0 || (m.frequency > 0 && dot(m.amplitude, m.amplitude) > 0), p + ".motion",
-            "a periodic motion needs an `amplitude` and a `frequency`, or an `angular_speed`");
-    }
+    checkMotion(wall.motion, p + ".motion");
     if (!wall.isBox()) continue;  // shapes: as they are built
     for (int d = 0; d < 3; ++d) check(wall.min[d] < wall.max[d], p, "min must be below max on every axis");
     for (std::size_t f = 0; f < wall.open.size(); ++f)
@@ -164,6 +225,7 @@ void validateRelations(Scene& s) {
         inside(wall.min, wall.max, s.domain, tol), p,
         "the region " + boxText(wall.min, wall.max) + " lies outside the domain " + boxText(s.domain.lo, s.domain.hi));
   }
+  validateControls(s);
   for (std::size_t f = 0; f < s.output.formats.size(); ++f) {
     const std::string& format = s.output.formats[f];
     check(format == "ply" || format == "vtu", schema::elementPath("output.formats", f),
@@ -258,6 +320,12 @@ Scene loadScene(const std::string& file, const std::vector<std::string>& overrid
   };
   for (FluidBlockSpec& f : scene.fluid) resolve(f);
   for (WallSpec& w : scene.walls) resolve(w);
+  for (ControlSpec& c : scene.controls) {
+    for (ControlShapeSpec& shape : c.region) resolve(shape);
+    for (ControlShapeSpec& shape : c.targets) resolve(shape);
+    if (!c.image.empty() && std::filesystem::path(c.image).is_relative())
+      c.image = (folder / c.image).lexically_normal().string();
+  }
   return scene;
 }
 

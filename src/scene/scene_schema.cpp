@@ -302,6 +302,112 @@ Object<Scene> buildSceneSchema() {
   sink.vector3("min", &SinkSpec::min, {.unit = "m", .doc = "Lower corner.", .required = true})
       .vector3("max", &SinkSpec::max, {.unit = "m", .doc = "Upper corner.", .required = true});
 
+  // Controls of individual phases (SPEC section 5).
+  auto controlShape = [&](const std::string& type, const std::string& title, bool target) {
+    Object<ControlShapeSpec> o(title);
+    if (type == "box")
+      o.vector3("min", &ControlShapeSpec::min, {.unit = "m", .doc = "Lower corner.", .required = true})
+          .vector3("max", &ControlShapeSpec::max, {.unit = "m", .doc = "Upper corner.", .required = true});
+    else
+      addShape(o, type);
+    if (target)
+      o.number("time", &ControlShapeSpec::time,
+               {.unit = "s", .doc = "From when this shape is the target (the first is also before).", .min = 0});
+    return o;
+  };
+  auto controlShapes = [&](bool target) {
+    const std::string what = target ? "a target" : "a part of the region";
+    return std::vector<std::pair<std::string, Object<ControlShapeSpec>>>{
+        {"box", controlShape("box", what + ": a box", target)},
+        {"sphere", controlShape("sphere", what + ": a sphere", target)},
+        {"cylinder", controlShape("cylinder", what + ": a cylinder", target)},
+        {"revolution", controlShape("revolution", what + ": a solid of revolution", target)},
+        {"mesh", controlShape("mesh", what + ": a closed mesh", target)}};
+  };
+  Object<VelocityKeyframeSpec> velocityKey("a prescribed velocity at a time");
+  velocityKey.number("time", &VelocityKeyframeSpec::time, {.unit = "s", .doc = "Time.", .required = true})
+      .vector3("velocity", &VelocityKeyframeSpec::velocity, {.unit = "m/s", .doc = "u at that time.", .required = true});
+  auto control = [&](const std::string& type, const std::string& title) {
+    Object<ControlSpec> o(title);
+    o.text("phase", &ControlSpec::phase, {.doc = "Name of the phase it acts on.", .required = true})
+        .number("start", &ControlSpec::start, {.unit = "s", .doc = "When it starts acting.", .min = 0})
+        .number("end", &ControlSpec::end, {.unit = "s", .doc = "When it stops (unset: never).", .min = 0})
+        .number("ramp", &ControlSpec::ramp,
+                {.unit = "s", .doc = "Fades in over this long after `start` and out before `end` (smoothstep).", .min = 0});
+    if (type != "prescribed_velocity" && type != "control_particles")
+      o.taggedList("region", &ControlSpec::region, &ControlShapeSpec::type, controlShapes(false),
+                   {.doc = type == "filter" ? "The filter: the union of these shapes (at least one)."
+                                            : "Where it acts: the union of these shapes (empty: everywhere).",
+                    .required = type == "filter"});
+    if (type == "attract") {
+      o.number("strength", &ControlSpec::strength,
+               {.unit = "m^2/s^2", .doc = "k1 of the far field F = -k1 m_k (x - x0) / |x - x0|^2.", .required = true})
+          .vector3("center", &ControlSpec::center, {.unit = "m", .doc = "The centre x0.", .required = true})
+          .object("motion", &ControlSpec::motion, motion, {.doc = "Moves the centre (keyframes or periodic)."});
+    } else if (type == "control_particles") {
+      o.taggedList("targets", &ControlSpec::targets, &ControlShapeSpec::type, controlShapes(true),
+                   {.doc = "The shapes the control particles sample, in time order: each is the target from its "
+                           "`time` until the next's.",
+                    .minItems = 1,
+                    .required = true})
+          .choice("sample", &ControlSpec::sample,
+                  {{"volume", ControlSampling::Volume}, {"surface", ControlSampling::Surface}},
+                  {.doc = "Control particles on the lattice points inside each shape, or one layer half a spacing "
+                          "inside its surface."})
+          .number("spacing", &ControlSpec::spacing,
+                  {.unit = "m",
+                   .doc = "Spacing of the control particles (unset: twice the particle spacing, about four within h "
+                          "of a fluid particle).",
+                   .min = 0,
+                   .minExclusive = true})
+          .number("strength", &ControlSpec::strength,
+                  {.unit = "m/s^2",
+                   .doc = "k2 of the near field F = -m_k sum_j k2 / (rho_j + k3) cos(pi r / (4 h)) x_ij / r.",
+                   .required = true})
+          .number("k3", &ControlSpec::k3,
+                  {.unit = "", .doc = "k3, added to the fake density rho_j.", .min = 0, .minExclusive = true})
+          .number("blend", &ControlSpec::blend,
+                  {.unit = "s", .doc = "Each target fades in (the one before out) over this long from its time.",
+                   .min = 0})
+          .object("motion", &ControlSpec::motion, motion, {.doc = "Moves all the targets (rigidly)."});
+    } else if (type == "pattern") {
+      o.text("image", &ControlSpec::image,
+             {.doc = "A PNG (converted to grey), relative to the scene file: c(x) is its grey level in [0, 1].",
+              .required = true})
+          .vector3("origin", &ControlSpec::origin, {.unit = "m", .doc = "The image's lower left corner.", .required = true})
+          .vector3("u_axis", &ControlSpec::uAxis, {.doc = "Along the image's width (any length but zero)."})
+          .vector3("v_axis", &ControlSpec::vAxis,
+                   {.doc = "Along its height, upwards in the image (not parallel to `u_axis`; made perpendicular)."})
+          .number("width", &ControlSpec::width,
+                  {.unit = "m", .doc = "Width along `u_axis`.", .min = 0, .minExclusive = true, .required = true})
+          .number("height", &ControlSpec::height,
+                  {.unit = "m", .doc = "Height along `v_axis`.", .min = 0, .minExclusive = true, .required = true})
+          .number("blur", &ControlSpec::blur,
+                  {.unit = "m", .doc = "Standard deviation of a Gaussian blur of the image.", .min = 0})
+          .number("strength", &ControlSpec::strength,
+                  {.unit = "m^2/s^2", .doc = "k4 of F = -m_k k4 grad c (towards dark).", .required = true});
+    } else if (type == "prescribed_velocity") {
+      o.vector3("velocity", &ControlSpec::velocity, {.unit = "m/s", .doc = "u (when no keyframes are given)."})
+          .list("keyframes", &ControlSpec::keyframes, velocityKey,
+                {.doc = "u at times, in increasing time, linear between them (before the first and after the last: "
+                        "theirs)."});
+    } else if (type == "filter") {
+      o.number("drag", &ControlSpec::drag,
+               {.unit = "1/s", .doc = "k_f: the phase's velocity inside the filter relaxes to rest at this rate.",
+                .min = 0, .required = true})
+          .number("strength", &ControlSpec::strength,
+                  {.unit = "m/s^2",
+                   .doc = "k2 of the near field of control particles filling the filter (0: none).",
+                   .min = 0})
+          .number("k3", &ControlSpec::k3,
+                  {.unit = "", .doc = "k3 of the near field.", .min = 0, .minExclusive = true})
+          .number("spacing", &ControlSpec::spacing,
+                  {.unit = "m", .doc = "Spacing of the control particles filling the filter (unset: twice the "
+                                       "particle spacing).", .min = 0, .minExclusive = true});
+    }
+    return o;
+  };
+
   Object<InitialSpec> initial("how the fluid starts");
   initial
       .boolean("fit_to_walls", &InitialSpec::fitToWalls,
@@ -362,6 +468,16 @@ Object<Scene> buildSceneSchema() {
       .list("sinks", &Scene::sinks, sink,
             {.doc = "Boxes that take fluid out; stats.csv counts the particles `removed` (with those leaving the "
                     "domain), and the volume accounting subtracts their volume."})
+      .taggedList("controls", &Scene::controls, &ControlSpec::type,
+                  {{"attract", control("attract", "far-field attraction of a phase to a centre")},
+                   {"control_particles", control("control_particles", "control particles pulling a phase into shapes")},
+                   {"pattern", control("pattern", "an image's grey level as a potential for a phase")},
+                   {"prescribed_velocity",
+                    control("prescribed_velocity", "particles held, the two phases' velocities prescribed")},
+                   {"filter", control("filter", "a region that holds a phase back while the others pass")}},
+                  {.doc = "Forces on one phase alone (SPEC section 5), each between its `start` and `end`; the phases "
+                          "should share a density (1000 in the paper's scenes) so that they do not separate by "
+                          "themselves."})
       .object("initial", &Scene::initial, initial, {.doc = "How the fluid starts."})
       .object("output", &Scene::output, output, {.doc = "Output."});
   return scene;
