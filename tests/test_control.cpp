@@ -363,3 +363,28 @@ TEST(Controls, BadControlsAreRefusedNamingTheField) {
   EXPECT_NE(o.output.find("controls[0].phase"), std::string::npos) << o.output;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
+
+TEST(Controls, OneAndTwoThreadsGiveTheSameStateBitForBit) {
+  // Every control is a gather: the far field, the control particles' fake densities and pulls,
+  // the pattern's gradient, the filter's drag.
+  const std::string controls = R"(controls=[
+    {"type": "attract", "phase": "green", "strength": 0.5, "center": [0.02, 0.05, 0.05]},
+    {"type": "control_particles", "phase": "red", "strength": 5, "targets": [
+      {"type": "sphere", "center": [0.07, 0.05, 0.05], "radius": 0.02}]},
+    {"type": "pattern", "phase": "blue", "image": ")" + test::sourceDir() + R"(/data/pattern.png",
+     "origin": [0, 0, 0.1], "u_axis": [1, 0, 0], "v_axis": [0, 0, -1], "width": 0.1, "height": 0.05,
+     "blur": 0.005, "strength": 0.05},
+    {"type": "filter", "phase": "red", "drag": 100, "strength": 2, "region": [
+      {"type": "box", "min": [0, 0, 0], "max": [0.1, 0.03, 0.1]}]}])";
+  std::vector<std::vector<Vec3>> states;
+  for (int threads : {1, 2}) {
+    Simulation sim(test::sceneFromJson(kBox, {controls}), "threads", ExecutionPolicy{threads});
+    for (int n = 0; n < 30; ++n) sim.solver().step();
+    const PhaseState st = phaseState(sim.solver());
+    std::vector<Vec3> flat;
+    for (const auto& [id, u] : st.uk) flat.insert(flat.end(), u.begin(), u.end());
+    states.push_back(flat);
+  }
+  ASSERT_EQ(states[0].size(), states[1].size());
+  for (std::size_t i = 0; i < states[0].size(); ++i) ASSERT_EQ(states[0][i], states[1][i]) << i;
+}

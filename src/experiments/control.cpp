@@ -38,6 +38,9 @@ std::vector<double> shareAbove(const MixtureSolver& s, double level) {
       all[k] += a;
       if (x[i].y > level) above[k] += a;
     }
+  // What left the scene (sinks, the domain's faces) counts as neither above nor below.
+  const double V0 = s.params().restVolume();
+  for (Index k = 0; k < K; ++k) all[k] += s.removedVolume()[k] / V0;
   for (Index k = 0; k < K; ++k) above[k] = all[k] > 0 ? above[k] / all[k] : 0.0;
   return above;
 }

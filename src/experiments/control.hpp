@@ -29,7 +29,8 @@ PatternMatch matchPattern(const MixtureSolver& solver, const Scene& scene, std::
 // The pattern (left) and the phase (right) side by side, in the phases' colours.
 Image patternImage(const PatternMatch& m, const Vec3d& phaseColor, const Vec3d& otherColor);
 
-// Where a filter left the phases: the share of each phase's volume above the plane y = level.
+// Where a filter left the phases: the share of each phase's volume above the plane y = level, of
+// all of it (the volume that left the scene included, as neither above nor below).
 std::vector<double> shareAbove(const MixtureSolver& solver, double level);
 
 struct ExperimentOptions;
