@@ -71,7 +71,6 @@ void ControlParticles::place(const ExecutionPolicy& policy, double t, const Unif
     weight_[j] = posedWeight_[order[j]];
     reach_.grow(Vec3d(to[j]));
   }
-  (void)policy;
 }
 
 void ControlParticles::add(const ExecutionPolicy& policy, const ControlState& s, Index phase, Real weight,
