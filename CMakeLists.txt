@@ -77,6 +77,7 @@ target_link_libraries(mixsph_particles PUBLIC mixsph_core)
 # and wall shells. tinyobjloader stays inside (src/geometry/obj_file.cpp).
 find_package(tinyobjloader REQUIRED)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
 add_library(mixsph_geometry STATIC src/geometry/transform.cpp src/geometry/shape.cpp src/geometry/primitives.cpp
                                    src/geometry/transformed_shape.cpp src/geometry/revolution_shape.cpp
                                    src/geometry/obj_file.cpp src/geometry/mesh_topology.cpp
@@ -112,8 +113,8 @@ add_library(mixsph_scene STATIC src/scene/schema.cpp src/scene/scene_schema.cpp 
 target_link_libraries(mixsph_scene PUBLIC mixsph_mixture mixsph_control mixsph_geometry nlohmann_json::nlohmann_json)
 
 add_library(mixsph_io STATIC src/io/gnuplot.cpp src/io/id_order.cpp src/io/ply_writer.cpp src/io/scene_bench.cpp src/io/stats_writer.cpp src/io/run_output.cpp src/io/simulation.cpp
-                             src/io/atomic_file.cpp src/io/energy_watch.cpp)
-target_link_libraries(mixsph_io PUBLIC mixsph_scene)
+                             src/io/atomic_file.cpp src/io/energy_watch.cpp src/io/checkpoint.cpp src/io/run_lock.cpp)
+target_link_libraries(mixsph_io PUBLIC mixsph_scene PRIVATE ZLIB::ZLIB)
 
 add_library(mixsph_app STATIC app/run_command.cpp app/bench_command.cpp app/scene_commands.cpp app/progress.cpp)
 target_link_libraries(mixsph_app PUBLIC mixsph_io CLI11::CLI11)

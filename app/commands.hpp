@@ -1,7 +1,8 @@
 #pragma once
 // The subcommands of the mixsph program. Each add...Command() defines its options on the
 // application and returns what runs it once parsed; the run returns the exit status:
-// 0 success, 2 bad input (nothing written), 3 the simulation blew up.
+// 0 success, 2 bad input (nothing written), 3 the simulation blew up, 4 an output could not be
+// written (the path and the reason said), 130 interrupted (SIGINT or SIGTERM; resumable).
 
 #include <CLI/CLI.hpp>
 #include <functional>
@@ -13,6 +14,8 @@ namespace mixsph {
 
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitBlowUp = 3;
+inline constexpr int kExitWriteFailure = 4;
+inline constexpr int kExitInterrupted = 130;
 
 struct Command {
   CLI::App* cli = nullptr;
@@ -28,6 +31,9 @@ struct RunArgs {
   std::vector<std::string> formats;  // --format: replaces the scene's output.formats when given
   bool quiet = false;
   bool render = false;  // also render each frame to out/images, as `mixsph render` does
+  std::optional<double> checkpointEvery;  // simulated s; overrides output.checkpoint_every
+  std::string resume;                     // a run folder to go on with
+  bool force = false;                     // write into a folder another run holds
 };
 int runCommand(const RunArgs& args);
 Command addRunCommand(CLI::App& app);

@@ -3,6 +3,7 @@
 #include <malloc.h>
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <vector>
 
@@ -16,6 +17,9 @@ int main(int argc, char** argv) {
   // returned to the system when freed. glibc would otherwise raise this threshold to the size
   // of the largest block freed, and a list that grows would leave its old block in the heap.
   mallopt(M_MMAP_THRESHOLD, 1 << 20);
+  // A file past the size limit (ulimit -f) fails its write (EFBIG), reported like a full disk,
+  // instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"mixsph: multiphase fluids with the dynamic non-equilibrium mixture model (Jiang & Lan 2021)"};
   app.set_version_flag("--version",
                        std::string(build::version()) + " (" + build::commit() + ", " + build::precision() + ")");
@@ -48,6 +52,9 @@ int main(int argc, char** argv) {
   } catch (const BlowUpError& e) {
     std::fprintf(stderr, "mixsph: error: %s\n", e.what());
     return kExitBlowUp;
+  } catch (const WriteError& e) {
+    std::fprintf(stderr, "mixsph: error: %s\n", e.what());
+    return kExitWriteFailure;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mixsph: error: %s\n", e.what());
     return 1;

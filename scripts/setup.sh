@@ -12,6 +12,7 @@ packages=(
   python3                       # small test helpers
   gnuplot-nox                   # mixsph plot, experiments
   libpng-dev                    # mixsph render
+  zlib1g-dev                    # checkpoints (CRC-32)
   python3-vtk9                  # tests read .vtu frames back with VTK's reader
   libtinyobjloader-dev          # OBJ meshes (src/geometry)
 )

@@ -17,6 +17,11 @@ mixsph_test(test_scene unit test_scene.cpp)
 mixsph_test(test_cli unit test_cli.cpp)
 add_dependencies(test_cli mixsph)
 mixsph_test(test_output unit test_output.cpp)
+# Checkpoints, resume, signals, the folder's lock, failing disks: the program run as a user runs it.
+mixsph_test(test_checkpoint unit test_checkpoint.cpp)
+add_dependencies(test_checkpoint mixsph)
+# 100,000 steps of a three-phase scene: volume and memory over a long run (minutes).
+mixsph_test(test_soak slow test_soak.cpp)
 mixsph_test(test_energy physics test_energy.cpp)
 mixsph_test(test_walls physics test_walls.cpp)
 mixsph_test(test_initial_fluid unit test_initial_fluid.cpp)

@@ -147,7 +147,7 @@ TEST(Shapes, AMeshIsFoundBesideTheSceneFile) {
                              std::filesystem::copy_options::overwrite_existing);
   std::ofstream(dir / "scene.json") << bunnyScene("bunny.obj");
   const Scene scene = loadScene((dir / "scene.json").string(), {"time.end=0.001"});
-  EXPECT_EQ(scene.walls[0].file, (dir / "bunny.obj").lexically_normal().string());
+  EXPECT_EQ(scene.walls[0].file, std::filesystem::absolute(dir / "bunny.obj").lexically_normal().string());
   Simulation sim(scene, "scene.json");
   EXPECT_GT(sim.solver().particleCount(), 1000u);
 }

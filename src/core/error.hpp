@@ -24,4 +24,16 @@ class BlowUpError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An output that could not be written (a folder that cannot be created, a full disk, a file
+// in a folder's place): the path and the system's reason. Exit status 4.
+class WriteError : public std::runtime_error {
+ public:
+  WriteError(const std::string& path, const std::string& reason)
+      : std::runtime_error("cannot write " + path + ": " + reason), path_(path) {}
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 }  // namespace mixsph

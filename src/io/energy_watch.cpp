@@ -9,6 +9,21 @@ namespace mixsph {
 EnergyWatch::EnergyWatch(double initialTotal, double floor)
     : initial_(initialTotal), floor_(floor), reference_(std::max({initialTotal, floor, 0.0})), last_(initialTotal) {}
 
+void EnergyWatch::save(ByteWriter& out) const {
+  for (double v : {initial_, floor_, reference_, last_, largest_}) out.put(v);
+  out.put<std::uint8_t>(warned_);
+}
+
+EnergyWatch EnergyWatch::load(ByteReader& in) {
+  const double initial = in.get<double>(), floor = in.get<double>();
+  EnergyWatch w(initial, floor);
+  w.reference_ = in.get<double>();
+  w.last_ = in.get<double>();
+  w.largest_ = in.get<double>();
+  w.warned_ = in.get<std::uint8_t>() != 0;
+  return w;
+}
+
 double EnergyWatch::growth(double total) const {
   const double gain = total - initial_;
   if (reference_ > 0) return gain / reference_;

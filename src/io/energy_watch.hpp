@@ -18,6 +18,8 @@
 #include <optional>
 #include <string>
 
+#include "core/byte_stream.hpp"
+
 namespace mixsph {
 
 // How a run's energy went, for summary.json.
@@ -54,6 +56,9 @@ class EnergyWatch {
   double reference() const { return reference_; }
   double largestGrowth() const { return largest_; }
   double last() const { return last_; }
+  // For checkpoints: all it has seen, and back.
+  void save(ByteWriter& out) const;
+  static EnergyWatch load(ByteReader& in);
 
  private:
   double initial_, floor_, reference_, last_;

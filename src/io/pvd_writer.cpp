@@ -22,6 +22,11 @@ PvdWriter::PvdWriter(std::string path) : path_(std::move(path)) {
   writeFileAtomically(path_, encode(entries_));
 }
 
+PvdWriter::PvdWriter(std::string path, std::vector<Entry> entries)
+    : path_(std::move(path)), entries_(std::move(entries)) {
+  writeFileAtomically(path_, encode(entries_));
+}
+
 void PvdWriter::add(double time, const std::string& file) {
   entries_.push_back({time, file});
   writeFileAtomically(path_, encode(entries_));

@@ -16,8 +16,10 @@ class PvdWriter {
   };
 
   // Writes an empty collection to `path` (e.g. OUT/frames.pvd), replacing one left by an
-  // earlier run. Throws std::runtime_error naming the path on failure.
+  // earlier run. Throws WriteError naming the path on failure.
   explicit PvdWriter(std::string path);
+  // A collection that goes on from `entries` (a resumed run), written at once.
+  PvdWriter(std::string path, std::vector<Entry> entries);
 
   // Adds a frame and rewrites the collection. `file` is relative to the .pvd's folder, with
   // '/' separators, and is written after the frame itself, so that every listed file exists.

@@ -13,9 +13,9 @@
 
 namespace mixsph {
 
-Simulation::Simulation(Scene scene, std::string source, ExecutionPolicy policy)
+Simulation::Simulation(Scene scene, std::string source, ExecutionPolicy policy, Start start)
     : scene_(std::move(scene)), source_(std::move(source)) {
-  solver_ = makeSolver(scene_, source_, policy);
+  solver_ = makeSolver(scene_, source_, policy, start == Start::Settled);
   volume0_ = diagnose(*solver_).volume;
   energyInput_ = solver_->walls().moves() || !solver_->emitters().empty() || !solver_->controls().empty();
 }
@@ -60,81 +60,160 @@ FrameRecord Simulation::record(std::uint64_t frame, const StageTimes& msPerStep,
 }
 
 RunResult Simulation::run(const RunLimits& limits, RunOutput* output, ProgressSink* progress,
-                          const std::function<void(const FrameRecord&)>& onFrame) {
-  const std::uint64_t total = totalSteps(limits);
-  const std::uint64_t perFrame = stepsPerFrame(scene_);
+                          const std::function<void(const FrameRecord&)>& onFrame, const RunControl& control) {
   const Index K = solver_->phases().count();
-  const double endTime = double(total) * solver_->params().timeStep;
+  const bool resumed = loop_.has_value();
+  if (!resumed) {
+    loop_.emplace();
+    loop_->total = totalSteps(limits);
+    loop_->maxVolumeError.assign(K, 0.0);
+    loop_->minAlpha.assign(K, std::numeric_limits<double>::max());
+  }
+  Loop& loop = *loop_;
+  const std::uint64_t total = loop.total;
+  const std::uint64_t perFrame = stepsPerFrame(scene_);
+  const double endTime = solver_->time() + double(total - loop.done) * solver_->params().timeStep;
   RunResult result;
-  result.maxVolumeError.assign(K, 0.0);
   Stopwatch wall;
-  StageTimes frameSum, runSum;
-  std::uint64_t frameSteps = 0;
-  std::vector<double> minAlpha(K, std::numeric_limits<double>::max());
 
-  const FrameRecord first = record(0, {}, {}, 0, 0);
-  const SolverParams& params = solver_->params();
-  EnergyWatch energy(
-      first.kineticEnergy + first.potentialEnergy,
-      EnergyWatch::referenceFloor(diagnose(*solver_).mass, norm(params.gravity), params.supportRadius()));
   auto emit = [&](const FrameRecord& r) {
     for (Index k = 0; k < K; ++k)
-      result.maxVolumeError[k] = std::max(result.maxVolumeError[k], std::abs(r.volumeRelError[k]));
-    const std::optional<std::string> warning = energy.observe(r.frame, r.time, r.kineticEnergy + r.potentialEnergy);
+      loop.maxVolumeError[k] = std::max(loop.maxVolumeError[k], std::abs(r.volumeRelError[k]));
+    const std::optional<std::string> warning =
+        loop.energy->observe(r.frame, r.time, r.kineticEnergy + r.potentialEnergy);
     if (warning && !energyInput_) {
-      result.warnings.push_back(*warning);
+      loop.warnings.push_back(*warning);
       if (progress) progress->warn(*warning);
     }
     if (output) output->writeFrame(*solver_, r);
     if (onFrame) onFrame(r);
-    ++result.frames;
+    ++loop.frames;
   };
-  emit(first);
-  double corrected = 0, clamped = 0;
-  std::uint64_t frame = 0;
+  if (!resumed) {
+    const FrameRecord first = record(0, {}, {}, 0, 0);
+    const SolverParams& params = solver_->params();
+    loop.energy.emplace(
+        first.kineticEnergy + first.potentialEnergy,
+        EnergyWatch::referenceFloor(diagnose(*solver_).mass, norm(params.gravity), params.supportRadius()));
+    emit(first);
+  }
   try {
-    for (std::uint64_t s = 0; s < total; ++s) {
+    while (loop.done < total) {
       solver_->step();
+      ++loop.done;
       const StageTimes& t = solver_->lastStepTimes();
-      frameSum += t;
-      runSum += t;
-      ++frameSteps;
+      loop.frameSum += t;
+      loop.runSum += t;
+      ++loop.frameSteps;
       const TransportReport& tr = solver_->lastTransport();
-      for (Index k = 0; k < K; ++k) minAlpha[k] = std::min(minAlpha[k], double(tr.minPredicted[k]));
-      corrected += tr.correctedParticles;
-      clamped += tr.negativeParticles;
-      const bool last = s + 1 == total;
-      if ((s + 1) % perFrame == 0 || last) {
-        StageTimes mean = frameSum;
-        const double inv = 1.0 / double(frameSteps);
+      for (Index k = 0; k < K; ++k) loop.minAlpha[k] = std::min(loop.minAlpha[k], double(tr.minPredicted[k]));
+      loop.corrected += tr.correctedParticles;
+      loop.clamped += tr.negativeParticles;
+      const bool last = loop.done == total;
+      if (loop.done % perFrame == 0 || last) {
+        StageTimes mean = loop.frameSum;
+        const double inv = 1.0 / double(loop.frameSteps);
         mean *= inv;
-        emit(record(++frame, mean, minAlpha, corrected * inv, clamped * inv));
-        corrected = clamped = 0;
-        frameSum = {};
-        frameSteps = 0;
-        std::fill(minAlpha.begin(), minAlpha.end(), std::numeric_limits<double>::max());
+        emit(record(loop.frames, mean, loop.minAlpha, loop.corrected * inv, loop.clamped * inv));
+        loop.corrected = loop.clamped = 0;
+        loop.frameSum = {};
+        loop.frameSteps = 0;
+        std::fill(loop.minAlpha.begin(), loop.minAlpha.end(), std::numeric_limits<double>::max());
       }
-      if (progress) progress->update(solver_->time(), endTime, s + 1, total, wall.seconds());
+      if (progress) progress->update(solver_->time(), endTime, loop.done, total, loop.wallBefore + wall.seconds());
+      if (!last && control.stop && control.stop()) {
+        if (output) writeCheckpoint(*output, wall.seconds());
+        result.interrupted = true;
+        break;
+      }
+      if (!last && output && control.checkpointSteps > 0 && loop.done % control.checkpointSteps == 0)
+        writeCheckpoint(*output, wall.seconds());
     }
-    result.completed = true;
+    result.completed = !result.interrupted;
   } catch (const BlowUpError& e) {
     result.failure = e.what();
   }
   if (progress) progress->finish();
+  const EnergyWatch& energy = *loop.energy;
   result.energy = {.initial = energy.initial(),
                    .final = energy.last(),
                    .reference = energy.reference(),
                    .largestGrowth = energy.largestGrowth(),
                    .checked = !energyInput_};
   result.steps = solver_->stepCount();
-  result.wallSeconds = wall.seconds();
-  if (result.steps > 0) {
-    const double inv = 1.0 / double(result.steps);
-    result.meanMs = runSum;
-    result.meanMs *= inv;
+  result.frames = loop.frames;
+  result.maxVolumeError = loop.maxVolumeError;
+  result.warnings = loop.warnings;
+  result.wallSeconds = loop.wallBefore + wall.seconds();
+  if (loop.done > 0) {
+    result.meanMs = loop.runSum;
+    result.meanMs *= 1.0 / double(loop.done);
   }
   if (output) output->writeSummary(summary(result));
   return result;
+}
+
+CheckpointHeader Simulation::checkpointHeader() const {
+  CheckpointHeader h;
+  h.phases = std::uint32_t(solver_->phases().count());
+  h.sceneHash = sceneHash(scene_);
+  h.step = solver_->stepCount();
+  h.time = solver_->time();
+  return h;
+}
+
+void Simulation::saveState(ByteWriter& out) const {
+  if (!loop_) throw std::logic_error("Simulation::saveState: the run has not started");
+  const Loop& l = *loop_;
+  for (std::uint64_t v : {l.total, l.done, l.frames, l.frameSteps}) out.put(v);
+  out.put(l.frameSum);
+  out.put(l.runSum);
+  out.putVector(l.minAlpha);
+  out.put(l.corrected);
+  out.put(l.clamped);
+  out.putVector(l.maxVolumeError);
+  out.put<std::uint64_t>(l.warnings.size());
+  for (const std::string& w : l.warnings) out.putString(w);
+  l.energy->save(out);
+  out.put(l.wallBefore);
+  out.putVector(volume0_);
+  solver_->saveState(out);
+}
+
+void Simulation::writeCheckpoint(RunOutput& output, double wallSeconds) {
+  // The wall time so far goes into the checkpoint, so that a resumed run's summary counts it.
+  const double before = loop_->wallBefore;
+  loop_->wallBefore = before + wallSeconds;
+  ByteWriter out;
+  saveState(out);
+  loop_->wallBefore = before;
+  output.saveState(out);
+  output.writeCheckpoint(checkpointHeader(), out.bytes());
+}
+
+void Simulation::restore(ByteReader& in) {
+  const Index K = solver_->phases().count();
+  Loop l;
+  l.total = in.get<std::uint64_t>();
+  l.done = in.get<std::uint64_t>();
+  l.frames = in.get<std::uint64_t>();
+  l.frameSteps = in.get<std::uint64_t>();
+  l.frameSum = in.get<StageTimes>();
+  l.runSum = in.get<StageTimes>();
+  l.minAlpha.resize(K);
+  in.getInto(std::span<double>(l.minAlpha), "minimum fractions");
+  l.corrected = in.get<double>();
+  l.clamped = in.get<double>();
+  l.maxVolumeError.resize(K);
+  in.getInto(std::span<double>(l.maxVolumeError), "volume errors");
+  l.warnings.resize(in.getLength(8));
+  for (std::string& w : l.warnings) w = in.getString();
+  l.energy.emplace(EnergyWatch::load(in));
+  l.wallBefore = in.get<double>();
+  in.getInto(std::span<double>(volume0_), "initial volumes");
+  if (l.done > l.total || l.frames == 0) throw StreamError("the run's counters do not fit");
+  solver_->loadState(in);
+  loop_ = std::move(l);
 }
 
 schema::Json Simulation::summary(const RunResult& result) const {
@@ -145,7 +224,7 @@ schema::Json Simulation::summary(const RunResult& result) const {
   Json j = Json::object();
   j["scene"] = scene_.name;
   j["source"] = source_;
-  j["status"] = result.completed ? "completed" : "blew up";
+  j["status"] = result.completed ? "completed" : result.interrupted ? "interrupted" : "blew up";
   if (!result.completed) j["failure"] = result.failure;
   j["mixsph"] = {{"version", build::version()},
                  {"commit", build::commit()},

@@ -8,6 +8,8 @@
 #include <string>
 
 #include "core/parallel.hpp"
+#include "core/byte_stream.hpp"
+#include "io/checkpoint.hpp"
 #include "io/energy_watch.hpp"
 #include "io/run_output.hpp"
 #include "mixture/mixture_solver.hpp"
@@ -31,8 +33,15 @@ class ProgressSink {
   virtual void warn(const std::string& message) = 0;
 };
 
+// What a run does besides stepping: checkpoints, and an end on request (a signal).
+struct RunControl {
+  std::uint64_t checkpointSteps = 0;  // a checkpoint every so many steps (0: none); needs an output
+  std::function<bool()> stop;         // asked after every step; true: checkpoint and end ("interrupted")
+};
+
 struct RunResult {
   bool completed = false;
+  bool interrupted = false;  // ended by RunControl::stop, its state in a checkpoint
   std::string failure;  // the blow-up message, if any
   std::uint64_t steps = 0, frames = 0;
   double wallSeconds = 0;
@@ -45,8 +54,10 @@ struct RunResult {
 class Simulation {
  public:
   // Samples the scene and builds the solver; throws InputError for a scene that cannot be
-  // simulated. `source` names the scene in messages.
-  Simulation(Scene scene, std::string source, ExecutionPolicy policy = {});
+  // simulated. `source` names the scene in messages. ForRestore: no settling (initial.settle),
+  // since restore() replaces the state.
+  enum class Start { Settled, ForRestore };
+  Simulation(Scene scene, std::string source, ExecutionPolicy policy = {}, Start start = Start::Settled);
 
   const Scene& scene() const { return scene_; }
   MixtureSolver& solver() { return *solver_; }
@@ -56,8 +67,18 @@ class Simulation {
   // Runs to the end. Writes frames and statistics to `output` if given and calls `onFrame`
   // with each frame's record. A blow-up ends the run early (result.completed = false); the
   // frames written before it stay as they are.
+  // A run restored from a checkpoint goes on where it was, to the end the first one had.
   RunResult run(const RunLimits& limits, RunOutput* output = nullptr, ProgressSink* progress = nullptr,
-                const std::function<void(const FrameRecord&)>& onFrame = {});
+                const std::function<void(const FrameRecord&)>& onFrame = {}, const RunControl& control = {});
+
+  // The run's state now (between steps of run(), or before it), as a checkpoint's payload less
+  // the output's part: the loop's counters and sums, the energy watch, the solver.
+  void saveState(ByteWriter& out) const;
+  // Takes a checkpoint's payload (up to the output's part, which RunOutput::resume reads next);
+  // throws StreamError where it does not fit this scene's solver.
+  void restore(ByteReader& in);
+  // The header of a checkpoint of the state now.
+  CheckpointHeader checkpointHeader() const;
 
   // summary.json for a finished (or failed) run.
   schema::Json summary(const RunResult& result) const;
@@ -72,11 +93,27 @@ class Simulation {
   FrameRecord record(std::uint64_t frame, const StageTimes& msPerStep, const std::vector<double>& minAlpha,
                      double corrected, double clamped);
 
+  // What the loop of run() carries from step to step, besides the solver.
+  struct Loop {
+    std::uint64_t total = 0, done = 0;  // steps of the run, and done so far
+    std::uint64_t frames = 0;           // frames emitted (the last is frames - 1)
+    std::uint64_t frameSteps = 0;       // steps since the last frame
+    StageTimes frameSum, runSum;
+    std::vector<double> minAlpha;   // per phase, over the frame's steps
+    double corrected = 0, clamped = 0;  // sums over the frame's steps
+    std::vector<double> maxVolumeError;
+    std::vector<std::string> warnings;
+    std::optional<EnergyWatch> energy;
+    double wallBefore = 0;  // wall seconds of the run before it was resumed
+  };
+  void writeCheckpoint(RunOutput& output, double wallSeconds);
+
   Scene scene_;
   std::string source_;
   std::unique_ptr<MixtureSolver> solver_;
   std::vector<double> volume0_;
   bool energyInput_ = false;
+  std::optional<Loop> loop_;  // once run() has started, or restore() has set it
 };
 
 }  // namespace mixsph

@@ -24,7 +24,6 @@
 // ms_momentum spent in the phase controls (scene `controls`).
 
 #include <cstdint>
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -46,15 +45,28 @@ struct FrameRecord {
 
 class StatsWriter {
  public:
-  // Creates the file and writes the header; throws std::runtime_error naming the file.
+  // Creates the file and writes the header; throws WriteError naming the file.
   StatsWriter(const std::string& path, Index phases);
-  void write(const FrameRecord& r);  // one row, flushed
+  // Goes on with the file of an interrupted run: its first `keepBytes` bytes (the header and
+  // the rows up to a checkpoint) are kept, what follows is cut off.
+  static StatsWriter resume(const std::string& path, std::uint64_t keepBytes);
+  StatsWriter(StatsWriter&& o) noexcept;
+  StatsWriter& operator=(StatsWriter&&) = delete;
+  ~StatsWriter();
 
+  // One row, on disk when this returns; a row that cannot be written whole is cut off again and
+  // WriteError thrown, so the file never ends in part of a row.
+  void write(const FrameRecord& r);
+  std::uint64_t bytes() const { return bytes_; }  // the file's length
   static std::string header(Index phases);
+  static std::string row(const FrameRecord& r);
 
  private:
-  std::ofstream out_;
+  StatsWriter(int fd, std::string path, std::uint64_t bytes) : fd_(fd), path_(std::move(path)), bytes_(bytes) {}
+  void append(const std::string& text);
+  int fd_ = -1;
   std::string path_;
+  std::uint64_t bytes_ = 0;
 };
 
 }  // namespace mixsph

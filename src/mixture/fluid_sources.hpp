@@ -42,6 +42,8 @@ class Emitter {
   void due(double t, std::vector<Vec3>& points);
   // When the next layer is due.
   double nextDue() const { return next_; }
+  // Goes on from a checkpoint: the next layer is due at `t`.
+  void resumeAt(double t) { next_ = t; }
 
  private:
   EmitterParams p_;

@@ -463,6 +463,44 @@ void MixtureSolver::changeParams(const SolverParams& params) {
   steps_ = std::uint64_t(std::llround(t / params_.timeStep));
 }
 
+void MixtureSolver::saveState(ByteWriter& out) const {
+  out.put<std::uint64_t>(steps_);
+  out.put<std::uint64_t>(phases_.count());
+  for (Index c : {initialCount_, removed_, emitted_, sunk_}) out.put<std::uint64_t>(c);
+  out.put<std::uint8_t>(heldLast_);
+  out.putVector(emittedVolume_);
+  out.putVector(removedVolume_);
+  out.put<std::uint64_t>(emitters_.size());
+  for (const Emitter& e : emitters_) out.put(e.nextDue());
+  store_.save(out);
+  out.putSpan(sort_.cellStart());
+}
+
+void MixtureSolver::loadState(ByteReader& in) {
+  steps_ = in.get<std::uint64_t>();
+  if (in.get<std::uint64_t>() != phases_.count()) throw StreamError("the phase count differs");
+  Index* counts[] = {&initialCount_, &removed_, &emitted_, &sunk_};
+  for (Index* c : counts) *c = Index(in.get<std::uint64_t>());
+  heldLast_ = in.get<std::uint8_t>() != 0;
+  in.getInto(std::span<double>(emittedVolume_), "emitted volumes");
+  in.getInto(std::span<double>(removedVolume_), "removed volumes");
+  if (in.get<std::uint64_t>() != emitters_.size()) throw StreamError("the emitters differ in number");
+  for (Emitter& e : emitters_) e.resumeAt(in.get<double>());
+  store_.load(in);
+  std::vector<Index> cellStart = in.getVector<Index>();
+  if (cellStart.size() != std::size_t(grid_.cellCount()) + 1 || cellStart.back() != store_.size())
+    throw StreamError("the cells of the last sort do not fit the grid");
+  sort_.restoreCellStart(std::move(cellStart));
+  // A held step reuses the lists of the one before: build them as that step did (nothing has
+  // moved since, so the lists come out the same).
+  if (heldLast_) {
+    const auto x = std::as_const(store_).get(fields_.x);
+    neighbors_.buildSorted(policy_, grid_, kernel_.supportRadius(), x, sort_.cellStart(), x, sort_.cellStart(),
+                           /*excludeSelf=*/true);
+    walls_->findNeighbors(policy_, grid_, kernel_, x, sort_.cellStart());
+  }
+}
+
 MixtureSolver::MemoryUse MixtureSolver::memoryUse() const {
   return {store_.allocatedBytes(), neighbors_.allocatedBytes(), walls_->allocatedBytes(), transport_.allocatedBytes(),
           sort_.allocatedBytes() + healthScratch_.capacity() * sizeof(Index)};

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "boundaries/boundary_model.hpp"
+#include "core/byte_stream.hpp"
 #include "core/parallel.hpp"
 #include "kernels/cubic_spline.hpp"
 #include "mixture/fluid_sources.hpp"
@@ -122,6 +123,14 @@ class MixtureSolver {
     std::size_t total() const { return fields + neighbors + walls + transport + sort; }
   };
   MemoryUse memoryUse() const;
+
+  // The state a step reads from the steps before it, for checkpoints: every particle field in
+  // its current order, the step count, the counts and volumes of fluid emitted and removed,
+  // each emitter's next layer and the cells of the last sort. loadState() takes it into a solver
+  // built from the same scene (throwing StreamError where it does not fit); the steps after it
+  // are then bit for bit those of the solver that saved it.
+  void saveState(ByteWriter& out) const;
+  void loadState(ByteReader& in);
 
   // Mutable access for scene set-up and tests (e.g. imposing a velocity).
   FieldStore& mutableStore() { return store_; }

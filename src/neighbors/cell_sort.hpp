@@ -34,6 +34,9 @@ class CellSort {
   std::span<const Index> removed() const { return {order_.data() + kept_, order_.size() - kept_}; }
   // Particles of cell c are [cellStart()[c], cellStart()[c+1]) in the new order.
   std::span<const Index> cellStart() const { return cellStart_; }
+  // The cells of the last sort, taken back from a checkpoint: what the next step reads of the
+  // last sort before it sorts again (an emitter's clearance test, the lists of held particles).
+  void restoreCellStart(std::vector<Index> cellStart) { cellStart_ = std::move(cellStart); }
   std::size_t allocatedBytes() const {
     return (key_.capacity() + order_.capacity() + cellStart_.capacity()) * sizeof(Index);
   }

@@ -33,6 +33,31 @@ void FieldStore::permute(const ExecutionPolicy& policy, std::span<const Index> o
   size_ = n;
 }
 
+void FieldStore::save(ByteWriter& out) const {
+  out.put<std::uint64_t>(size_);
+  out.put<std::uint64_t>(fields_.size());
+  for (const auto& f : fields_) {
+    out.putString(f->name());
+    out.put<std::uint64_t>(f->elementBytes());
+    out.put<std::uint64_t>(f->sizeBytes());
+    out.putBytes(const_cast<FieldBase&>(*f).storage(), f->sizeBytes());
+  }
+}
+
+void FieldStore::load(ByteReader& in) {
+  const auto n = in.get<std::uint64_t>();
+  if (in.get<std::uint64_t>() != fields_.size()) throw StreamError("the particle fields differ in number");
+  if (n > in.remaining()) throw StreamError("the particle count runs past the end");
+  resize(Index(n));
+  for (auto& f : fields_) {
+    const std::string name = in.getString();
+    if (name != f->name()) throw StreamError("particle field '" + f->name() + "' is missing (found '" + name + "')");
+    if (in.get<std::uint64_t>() != f->elementBytes() || in.get<std::uint64_t>() != f->sizeBytes())
+      throw StreamError("particle field '" + name + "' differs in size");
+    in.getBytes(f->storage(), f->sizeBytes());
+  }
+}
+
 std::size_t FieldStore::bytesPerParticle() const {
   std::size_t b = 0;
   for (const auto& f : fields_) b += f->elementBytes();

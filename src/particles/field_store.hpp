@@ -12,6 +12,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "core/byte_stream.hpp"
 #include "core/parallel.hpp"
 #include "core/vec3.hpp"
 #include "core/vec3_array.hpp"
@@ -84,6 +85,11 @@ class FieldStore {
   // scratch field when that is big enough: the reorder itself needs no memory of its own.
   void permute(const ExecutionPolicy& policy, std::span<const Index> order);
 
+  // Every field, state and scratch, by name and bytes (a checkpoint), and back into a store
+  // with the same fields: load() throws StreamError naming a field that is missing or differs.
+  void save(ByteWriter& out) const;
+  void load(ByteReader& in);
+
   // Bytes held per particle, all fields together, and in total (capacity, not size).
   std::size_t bytesPerParticle() const;
   std::size_t allocatedBytes() const;
@@ -97,6 +103,7 @@ class FieldStore {
     virtual std::size_t capacityBytes() const = 0;
     virtual std::size_t componentBytes() const = 0;
     virtual std::byte* storage() = 0;
+    virtual std::size_t sizeBytes() const = 0;
     virtual void permuteInPlace(const ExecutionPolicy&, std::span<const Index> order, std::byte* staging) = 0;
     const std::string& name() const { return name_; }
     std::string name_;
@@ -115,6 +122,7 @@ class FieldStore {
     std::size_t capacityBytes() const override { return data.capacity() * sizeof(T); }
     std::size_t componentBytes() const override { return sizeof(T); }
     std::byte* storage() override { return reinterpret_cast<std::byte*>(data.data()); }
+    std::size_t sizeBytes() const override { return data.size() * sizeof(T); }
     void permuteInPlace(const ExecutionPolicy& policy, std::span<const Index> order, std::byte* staging) override {
       // Component k of every particle is gathered, then written back; the other components
       // are untouched meanwhile, so each gather still reads the old arrangement.

@@ -190,6 +190,7 @@ struct InitialSpec {
 
 struct OutputSpec {
   std::vector<std::string> formats{"ply"};  // frame formats
+  double checkpointEvery = 0;               // simulated s between checkpoints; 0: none
 };
 
 struct Scene {

@@ -257,7 +257,8 @@ void settle(MixtureSolver& solver, double duration) {
   solver.restartClock();
 }
 
-std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string& where, ExecutionPolicy policy) {
+std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string& where, ExecutionPolicy policy,
+                                          bool settle) {
   SampledScene s = sampleScene(scene, where);
   // Static walls in one set, sorted once; each moving wall's samples with its motion.
   WallSamples fixed;
@@ -283,8 +284,8 @@ std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string&
                                                 std::move(walls), policy);
   bool shapes = false;
   for (const FluidBlockSpec& b : scene.fluid) shapes = shapes || b.type != "box";
-  if (const double t = scene.initial.resolvedSettle(shapes); t > 0) {
-    settle(*solver, t);
+  if (const double t = scene.initial.resolvedSettle(shapes); t > 0 && settle) {
+    mixsph::settle(*solver, t);
     // Two-coloured fills split by their plane where the particles have settled to.
     FieldStore& store = solver->mutableStore();
     const FluidFields& f = solver->fields();

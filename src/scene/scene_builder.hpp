@@ -36,6 +36,9 @@ SampledScene sampleScene(const Scene& scene, const std::string& where);
 // the time step, velocities damped by e every 30 ms; then sets it to rest and the clock to 0.
 void settle(MixtureSolver& solver, double duration);
 
-std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string& where, ExecutionPolicy policy = {});
+// The solver of a scene, settled (initial.settle) unless `settle` is false (a solver whose state
+// a checkpoint replaces).
+std::unique_ptr<MixtureSolver> makeSolver(const Scene& scene, const std::string& where, ExecutionPolicy policy = {},
+                                          bool settle = true);
 
 }  // namespace mixsph

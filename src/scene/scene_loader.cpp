@@ -312,8 +312,9 @@ Scene loadScene(const std::string& file, const std::vector<std::string>& overrid
   }
   for (const std::string& o : overrides) applyOverride(doc, o);
   Scene scene = readScene(doc, file);
-  // Mesh files are named relative to the scene file.
-  const std::filesystem::path folder = std::filesystem::path(file).parent_path();
+  // Mesh and image files are named relative to the scene file; the resolved scene names them by
+  // absolute path, so that a run's scene.json loads (and --resume finds them) from anywhere.
+  const std::filesystem::path folder = std::filesystem::absolute(std::filesystem::path(file)).parent_path();
   auto resolve = [&](ShapeSpec& shape) {
     if (!shape.file.empty() && std::filesystem::path(shape.file).is_relative())
       shape.file = (folder / shape.file).lexically_normal().string();

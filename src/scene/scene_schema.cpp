@@ -432,7 +432,13 @@ Object<Scene> buildSceneSchema() {
   Object<OutputSpec> output("what a run writes");
   output.strings("formats", &OutputSpec::formats,
                  {.doc = "Frame formats: `ply` (binary PLY) and `vtu` (VTK XML, with `frames.pvd` listing the frames "
-                         "for ParaView); `mixsph run --format` overrides the list."});
+                         "for ParaView); `mixsph run --format` overrides the list."})
+      .number("checkpoint_every", &OutputSpec::checkpointEvery,
+              {.unit = "s",
+               .doc = "Simulated time between checkpoints: the whole state, written to `checkpoints/` of the run "
+                      "folder (the newest two kept), from which `mixsph run --resume FOLDER` continues bit for bit. "
+                      "`mixsph run --checkpoint-every` overrides it; 0: none (an interrupted run still writes one).",
+               .min = 0});
 
   Object<Scene> scene("a mixsph scene");
   scene.text("name", &Scene::name, {.doc = "Name of the scene, recorded in the outputs.", .required = true})
