@@ -72,7 +72,8 @@ def main():
     start = time.time()
     subprocess.run([a.binary, "run", a.scene, "-o", reference, "--threads", "1"] + common, check=True)
     whole = time.time() - start
-    print(f"reference: {a.steps} steps in {whole:.1f} s")
+    frames = len(os.listdir(os.path.join(reference, "frames"))) // 2  # ply and vtu
+    print(f"reference: {a.steps} steps, {frames} frames in {whole:.1f} s")
 
     identical = kills = resumes = 0
     for trial in range(a.trials):
@@ -82,14 +83,19 @@ def main():
         events = []
         while True:
             proc = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-            # Kill in two of three attempts, at a random moment of what is left to run.
+            # Kill in two of three attempts, at a random step: once a random frame still to come
+            # is written, and up to a frame's time after it (the machine's load does not matter).
             if rng.random() < 2 / 3:
-                time.sleep(rng.uniform(0.05, 0.9) * whole)
+                target = rng.randint(1, frames - 1)
+                path = os.path.join(out, "frames", f"frame_{target:05d}.ply")
+                while proc.poll() is None and not os.path.exists(path):
+                    time.sleep(0.002)
+                time.sleep(rng.uniform(0, whole / frames))
                 how = signal.SIGKILL if rng.random() < 0.75 else signal.SIGTERM
                 if proc.poll() is None:
                     proc.send_signal(how)
                     kills += 1
-                    events.append("KILL" if how == signal.SIGKILL else "TERM")
+                    events.append(f"{'KILL' if how == signal.SIGKILL else 'TERM'}@frame{target}")
             _, err = proc.communicate()
             if proc.returncode == 0:
                 break

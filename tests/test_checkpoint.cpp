@@ -202,13 +202,14 @@ TEST(Interrupt, SigintCheckpointsTheStepReachedAndResumeFinishesTheSameRun) {
 }
 
 TEST(Interrupt, ASecondSignalEndsAtOnceLeavingOnlyWholeFrames) {
+  // SIGTERM, then SIGINT: either signal counts.
   const fs::path out = freshDir("out");
   const std::string scene = test::sourceDir() + "/scenes/filtration_small.json";
   const pid_t pid = startProgram("run " + scene + " -o '" + out.string() +
                                      "' --steps 100000 --threads 2 -q --set time.frame_rate=2000",
                                  test::testPath("run.log"));
   ASSERT_TRUE(waitForFile(out / "frames" / "frame_00004.ply", 120));
-  kill(pid, SIGINT);
+  kill(pid, SIGTERM);
   kill(pid, SIGINT);
   EXPECT_EQ(waitExit(pid), 130);
   // Every frame under its name is whole (a half-written one stays a .part file).

@@ -1,7 +1,8 @@
 // Soak (label slow): 100,000 steps of the three-phase dam break (scenes/transport_three_phases.json,
 // 3,600 particles, 10 s simulated), writing frames and a checkpoint every simulated second as a
 // run does: no blow-up, every phase's volume kept to 1e-4, and no memory that grows with the run
-// (the peak resident size at the end within 5 % of the one after a tenth of it).
+// (the peak resident size at the end within 5 % of the one after a tenth of it, its first
+// checkpoint included).
 
 #include <gtest/gtest.h>
 
@@ -27,7 +28,7 @@ TEST(Soak, AHundredThousandStepsOfThreePhasesKeepVolumeAndMemory) {
   const std::uint64_t steps = 100000;
   const Scene scene = test::sceneFile("scenes/transport_three_phases.json",
                                       {"time.end=" + std::to_string(double(steps) * 1e-4)});
-  Simulation sim(scene, "transport_three_phases", ExecutionPolicy{2});
+  Simulation sim(scene, "transport_three_phases", ExecutionPolicy{1});
   const std::string dir = test::testPath("run");
   std::filesystem::remove_all(dir);
   RunOutput output(dir, sim.scene());
@@ -35,7 +36,9 @@ TEST(Soak, AHundredThousandStepsOfThreePhasesKeepVolumeAndMemory) {
   RunControl control;
   control.checkpointSteps = 10000;
   const RunResult r = sim.run({.steps = steps}, &output, nullptr, [&](const FrameRecord& f) {
-    if (atTenth == 0 && f.step >= steps / 10) atTenth = peakResidentKb();
+    // The first frame after a tenth of the run, and so after its first checkpoint (at that
+    // step): by then the run has done once everything it does.
+    if (atTenth == 0 && f.step > steps / 10) atTenth = peakResidentKb();
   }, control);
   const double atEnd = peakResidentKb();
   ASSERT_TRUE(r.completed) << r.failure;

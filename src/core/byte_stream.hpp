@@ -40,6 +40,7 @@ class ByteWriter {
     const auto* b = static_cast<const std::byte*>(p);
     bytes_.insert(bytes_.end(), b, b + n);
   }
+  void reserve(std::size_t n) { bytes_.reserve(n); }
   const std::vector<std::byte>& bytes() const { return bytes_; }
   std::vector<std::byte>& bytes() { return bytes_; }
 

@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -46,7 +47,10 @@ std::uint32_t sceneHash(const Scene& scene) {
   return crc(reinterpret_cast<const std::byte*>(text.data()), text.size());
 }
 
-std::vector<std::byte> encodeCheckpoint(const CheckpointHeader& header, const std::vector<std::byte>& payload) {
+namespace {
+
+// The magic and the header of a checkpoint of `payloadBytes`.
+std::vector<std::byte> encodeHeader(const CheckpointHeader& header, std::uint64_t payloadBytes) {
   ByteWriter out;
   out.putBytes(kMagic, sizeof kMagic);
   out.put(header.version);
@@ -55,11 +59,29 @@ std::vector<std::byte> encodeCheckpoint(const CheckpointHeader& header, const st
   out.put(header.sceneHash);
   out.put(header.step);
   out.put(header.time);
-  out.put<std::uint64_t>(payload.size());
-  out.putBytes(payload.data(), payload.size());
-  const std::uint32_t sum = crc(out.bytes().data(), out.bytes().size());
-  out.put(sum);
+  out.put(payloadBytes);
   return std::move(out.bytes());
+}
+
+// The CRC-32 of the header and the payload, as the file's last 4 bytes.
+std::array<std::byte, 4> trailer(const std::vector<std::byte>& head, const std::vector<std::byte>& payload) {
+  uLong c = crc(head.data(), head.size());
+  c = crc32_combine(c, crc(payload.data(), payload.size()), z_off_t(payload.size()));
+  const std::uint32_t sum = std::uint32_t(c);
+  std::array<std::byte, 4> out;
+  std::memcpy(out.data(), &sum, 4);
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::byte> encodeCheckpoint(const CheckpointHeader& header, const std::vector<std::byte>& payload) {
+  const std::vector<std::byte> head = encodeHeader(header, payload.size());
+  const auto sum = trailer(head, payload);
+  std::vector<std::byte> out = head;
+  out.insert(out.end(), payload.begin(), payload.end());
+  out.insert(out.end(), sum.begin(), sum.end());
+  return out;
 }
 
 std::vector<std::byte> readCheckpoint(const std::string& path, const CheckpointHeader& expected,
@@ -131,9 +153,13 @@ std::string writeCheckpoint(const std::string& runDir, const CheckpointHeader& h
   char name[64];
   std::snprintf(name, sizeof name, "%s%012llu%s", kPrefix, static_cast<unsigned long long>(header.step), kExtension);
   const std::string path = (dir / name).string();
-  const std::vector<std::byte> bytes = encodeCheckpoint(header, payload);
-  writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
-                      Durability::Durable);
+  // Written in three pieces: the payload is not copied (it is most of a run's memory).
+  const std::vector<std::byte> head = encodeHeader(header, payload.size());
+  const auto sum = trailer(head, payload);
+  auto text = [](const std::byte* p, std::size_t n) { return std::string_view(reinterpret_cast<const char*>(p), n); };
+  const std::string_view pieces[] = {text(head.data(), head.size()), text(payload.data(), payload.size()),
+                                     text(sum.data(), sum.size())};
+  writeFileAtomically(path, pieces, Durability::Durable);
   const std::vector<std::string> all = checkpointFiles(runDir);
   for (std::size_t i = keep; i < all.size(); ++i) fs::remove(all[i], ec);
   return path;

@@ -185,6 +185,10 @@ void Simulation::writeCheckpoint(RunOutput& output, double wallSeconds) {
   const double before = loop_->wallBefore;
   loop_->wallBefore = before + wallSeconds;
   ByteWriter out;
+  // Once, the size it will take (the fields and the sort's cells, and a margin for the rest):
+  // a buffer grown by doubling would hold up to twice the state at its peak.
+  const MixtureSolver::MemoryUse m = solver_->memoryUse();
+  out.reserve(m.fields + m.sort + (std::size_t(1) << 16));
   saveState(out);
   loop_->wallBefore = before;
   output.saveState(out);
