@@ -69,7 +69,7 @@ RunResult Simulation::run(const RunLimits& limits, RunOutput* output, ProgressSi
     loop_->maxVolumeError.assign(K, 0.0);
     loop_->minAlpha.assign(K, std::numeric_limits<double>::max());
   }
-  Loop& loop = *loop_;
+  RunLoop& loop = *loop_;
   const std::uint64_t total = loop.total;
   const std::uint64_t perFrame = stepsPerFrame(scene_);
   const double endTime = solver_->time() + double(total - loop.done) * solver_->params().timeStep;
@@ -164,7 +164,7 @@ CheckpointHeader Simulation::checkpointHeader() const {
 
 void Simulation::saveState(ByteWriter& out) const {
   if (!loop_) throw std::logic_error("Simulation::saveState: the run has not started");
-  const Loop& l = *loop_;
+  const RunLoop& l = *loop_;
   for (std::uint64_t v : {l.total, l.done, l.frames, l.frameSteps}) out.put(v);
   out.put(l.frameSum);
   out.put(l.runSum);
@@ -197,7 +197,7 @@ void Simulation::writeCheckpoint(RunOutput& output, double wallSeconds) {
 
 void Simulation::restore(ByteReader& in) {
   const Index K = solver_->phases().count();
-  Loop l;
+  RunLoop l;
   l.total = in.get<std::uint64_t>();
   l.done = in.get<std::uint64_t>();
   l.frames = in.get<std::uint64_t>();

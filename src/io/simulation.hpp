@@ -51,6 +51,21 @@ struct RunResult {
   std::vector<std::string> warnings;   // each also told to the progress sink as it happens
 };
 
+// What the loop of Simulation::run() carries from step to step, besides the solver (and a
+// checkpoint with it).
+struct RunLoop {
+  std::uint64_t total = 0, done = 0;  // steps of the run, and done so far
+  std::uint64_t frames = 0;           // frames emitted (the last is frames - 1)
+  std::uint64_t frameSteps = 0;       // steps since the last frame
+  StageTimes frameSum, runSum;
+  std::vector<double> minAlpha;   // per phase, over the frame's steps
+  double corrected = 0, clamped = 0;  // sums over the frame's steps
+  std::vector<double> maxVolumeError;
+  std::vector<std::string> warnings;
+  std::optional<EnergyWatch> energy;
+  double wallBefore = 0;  // wall seconds of the run before it was resumed
+};
+
 class Simulation {
  public:
   // Samples the scene and builds the solver; throws InputError for a scene that cannot be
@@ -93,19 +108,6 @@ class Simulation {
   FrameRecord record(std::uint64_t frame, const StageTimes& msPerStep, const std::vector<double>& minAlpha,
                      double corrected, double clamped);
 
-  // What the loop of run() carries from step to step, besides the solver.
-  struct Loop {
-    std::uint64_t total = 0, done = 0;  // steps of the run, and done so far
-    std::uint64_t frames = 0;           // frames emitted (the last is frames - 1)
-    std::uint64_t frameSteps = 0;       // steps since the last frame
-    StageTimes frameSum, runSum;
-    std::vector<double> minAlpha;   // per phase, over the frame's steps
-    double corrected = 0, clamped = 0;  // sums over the frame's steps
-    std::vector<double> maxVolumeError;
-    std::vector<std::string> warnings;
-    std::optional<EnergyWatch> energy;
-    double wallBefore = 0;  // wall seconds of the run before it was resumed
-  };
   void writeCheckpoint(RunOutput& output, double wallSeconds);
 
   Scene scene_;
@@ -113,7 +115,7 @@ class Simulation {
   std::unique_ptr<MixtureSolver> solver_;
   std::vector<double> volume0_;
   bool energyInput_ = false;
-  std::optional<Loop> loop_;  // once run() has started, or restore() has set it
+  std::optional<RunLoop> loop_;  // once run() has started, or restore() has set it
 };
 
 }  // namespace mixsph
