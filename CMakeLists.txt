@@ -7,6 +7,7 @@ option(MIXSPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MIXSPH_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(MIXSPH_WERROR "Treat warnings as errors" OFF)
 option(MIXSPH_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(MIXSPH_FUZZ "Build the libFuzzer target scene_fuzzer of the scene loader (Clang only; docs/fuzzing.md)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -34,8 +35,18 @@ if(MIXSPH_DOUBLE)
   target_compile_definitions(mixsph_options INTERFACE MIXSPH_DOUBLE)
 endif()
 if(MIXSPH_SANITIZE)
-  target_compile_options(mixsph_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(mixsph_options INTERFACE -fsanitize=address,undefined)
+  # Undefined behaviour stops the program, as an address error does (scripts/test.sh --sanitize);
+  # float-cast-overflow (a double out of an integer's range cast to it) is not in GCC's
+  # `undefined`.
+  target_compile_options(mixsph_options INTERFACE -fsanitize=address,undefined,float-cast-overflow
+                                                   -fno-omit-frame-pointer -fno-sanitize-recover=undefined,float-cast-overflow)
+  target_link_options(mixsph_options INTERFACE -fsanitize=address,undefined,float-cast-overflow)
+endif()
+if(MIXSPH_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(WARNING "MIXSPH_FUZZ needs Clang's libFuzzer (-DCMAKE_CXX_COMPILER=clang++): scene_fuzzer is not built")
+elseif(MIXSPH_FUZZ)
+  # Coverage for libFuzzer in all the project's code; the fuzzer's own link adds its main.
+  target_compile_options(mixsph_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 # sqrt without errno: lets the compiler emit the bare instruction in the neighbour loops.
 target_compile_options(mixsph_options INTERFACE -fno-math-errno)
@@ -143,6 +154,12 @@ if(MIXSPH_BUILD_TESTS)
 endif()
 if(MIXSPH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(MIXSPH_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  # The scene loader and --set under libFuzzer (fuzz/scene_fuzzer.cpp; corpus: scenes/).
+  add_executable(scene_fuzzer fuzz/scene_fuzzer.cpp)
+  target_link_libraries(scene_fuzzer PRIVATE mixsph_scene)
+  target_link_options(scene_fuzzer PRIVATE -fsanitize=fuzzer)
 endif()
 
 # Beyond the solver, each part in its own file (sources, tests, links into the app): frame

@@ -34,3 +34,7 @@ mixsph_test(test_moving_walls physics test_moving_walls.cpp)
 mixsph_test(test_sources physics test_sources.cpp)
 mixsph_test(test_control physics test_control.cpp)
 add_dependencies(test_control mixsph)
+
+# Fuzzing of the scene loader and --set: mutated copies of every shipped scene must load or fail
+# with an InputError (docs/fuzzing.md; MIXSPH_FUZZ_ITERATIONS sets the count).
+mixsph_test(test_scene_fuzz unit test_scene_fuzz.cpp)

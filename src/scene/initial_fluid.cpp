@@ -74,7 +74,8 @@ double compressHydrostatically(InitialFluid& fluid, const PhaseTable& phases, do
     return 1 + (target - lattice[i].ratio) / lattice[i].slope;
   };
   double largest = 0;
-  for (auto& [key, column] : columns) {
+  for (auto& entry : columns) {
+    std::vector<std::size_t>& column = entry.second;  // (Clang 14 cannot capture a structured binding)
     // Highest first (least far along gravity).
     std::sort(column.begin(), column.end(),
               [&](std::size_t a, std::size_t b) { return dot(Vec3d(fluid.x[a]), down) < dot(Vec3d(fluid.x[b]), down); });

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -52,6 +53,61 @@ std::string lineAndColumn(const std::string& text, std::size_t byte) {
 
 void check(bool ok, const std::string& path, const std::string& what) {
   if (!ok) throw PathError(path, what);
+}
+
+// Arrays and objects nested deeper than this are refused before they are parsed or copied: a
+// scene needs 8 levels, and nlohmann::json copies and prints values recursively (ordered_json
+// copies an object's members whenever the object grows, even while parsing), so a value a few
+// hundred thousand levels deep would overflow the stack.
+constexpr std::size_t kMaxNesting = 64;
+const std::string kTooDeep = "arrays and objects nested deeper than " + std::to_string(kMaxNesting) + " levels";
+
+// The byte at which JSON text opens its array or object of level kMaxNesting + 1 (brackets in
+// strings not counted), or npos.
+std::size_t nestedTooDeep(const std::string& text) {
+  std::size_t depth = 0;
+  bool inString = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (inString) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        inString = false;
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxNesting) return i;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return std::string::npos;
+}
+
+// The same for a document (without recursion): a PathError at the value too deep.
+void checkNesting(const Json& doc) {
+  std::vector<std::pair<const Json*, std::string>> stack{{&doc, ""}};
+  std::vector<std::size_t> depths{0};
+  while (!stack.empty()) {
+    const auto [j, path] = stack.back();
+    const std::size_t depth = depths.back();
+    stack.pop_back();
+    depths.pop_back();
+    if (!j->is_structured()) continue;
+    if (depth == kMaxNesting) throw PathError(path.empty() ? "(top level)" : path, kTooDeep);
+    if (j->is_object()) {
+      for (auto it = j->begin(); it != j->end(); ++it) {
+        stack.emplace_back(&it.value(), schema::memberPath(path, it.key()));
+        depths.push_back(depth + 1);
+      }
+    } else {
+      for (std::size_t i = 0; i < j->size(); ++i) {
+        stack.emplace_back(&(*j)[i], schema::elementPath(path, i));
+        depths.push_back(depth + 1);
+      }
+    }
+  }
 }
 
 bool inside(const Vec3d& lo, const Vec3d& hi, const Box& domain, double tol) {
@@ -241,6 +297,10 @@ void validateRelations(Scene& s) {
   const double h = sp.supportRadius();
   sp.timeStep = s.time.step ? *s.time.step : s.time.cfl.value_or(kDefaultCfl) * h / sp.speedOfSound;
   check(s.time.end >= sp.timeStep, "time.end", "must be at least one time step");
+  // (The step count is an integer: totalSteps().)
+  check(s.time.end / sp.timeStep <= 1e12, "time.end",
+        "must be at most 1e12 time steps, got " + schema::dump(Json(s.time.end / sp.timeStep)) + " of " +
+            schema::dump(Json(sp.timeStep)) + " s");
 
   // The grid of the neighbour search must stay of a sensible size.
   double cells = 1;
@@ -254,10 +314,17 @@ void validateRelations(Scene& s) {
 }  // namespace
 
 void applyOverride(Json& doc, const std::string& assignment) {
+  // Strings of a scene are UTF-8 (the JSON parser checks a file's); others could not be written.
+  try {
+    (void)Json(assignment).dump();
+  } catch (const Json::type_error&) {
+    throw InputError("--set " + schema::dump(Json(assignment)), "not valid UTF-8");
+  }
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError("--set " + assignment, "expected path=value, e.g. model.drag.coefficient=1");
   const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  if (nestedTooDeep(text) != std::string::npos) throw InputError("--set " + path, "the value has " + kTooDeep);
   Json value = Json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (value.is_discarded()) value = text;
   const auto parts = splitPath(path);
@@ -268,7 +335,8 @@ void applyOverride(Json& doc, const std::string& assignment) {
     const bool last = i + 1 == parts.size();
     if (node->is_array()) {
       if (!isIndex(part)) throw InputError("--set " + assignment, "\"" + part + "\" is not an index of an array");
-      const std::size_t idx = std::stoul(part);
+      // (An index of more than 18 digits is past the end of any array.)
+      const std::size_t idx = part.size() > 18 ? std::numeric_limits<std::size_t>::max() : std::stoul(part);
       if (idx > node->size())
         throw InputError("--set " + assignment, "index " + part + " is past the end (" + std::to_string(node->size()) +
                                                     " items; " + std::to_string(node->size()) + " appends one)");
@@ -280,13 +348,14 @@ void applyOverride(Json& doc, const std::string& assignment) {
         throw InputError("--set " + assignment, "\"" + part + "\" is inside a value, not an object");
       node = &(*node)[part];
     }
-    if (last) *node = value;
+    if (last) *node = std::move(value);
   }
 }
 
 Scene readScene(const Json& doc, const std::string& where) {
   Scene scene;
   try {
+    checkNesting(doc);
     sceneSchema().read(doc, scene, "");
     validateRelations(scene);
   } catch (const PathError& e) {
@@ -301,6 +370,8 @@ Scene loadScene(const std::string& file, const std::vector<std::string>& overrid
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
+  if (const std::size_t at = nestedTooDeep(text); at != std::string::npos)
+    throw InputError(file, kTooDeep + " at " + lineAndColumn(text, at));
   Json doc;
   try {
     doc = Json::parse(text);
@@ -309,6 +380,9 @@ Scene loadScene(const std::string& file, const std::vector<std::string>& overrid
     const auto colon = what.find("syntax error");
     throw InputError(file, "not valid JSON at " + lineAndColumn(text, e.byte == 0 ? 0 : e.byte - 1) + ": " +
                                (colon == std::string::npos ? what : what.substr(colon)));
+  } catch (const Json::out_of_range& e) {  // a number beyond the doubles ("1e999")
+    const std::string what = e.what();
+    throw InputError(file, "not valid JSON: " + what.substr(what.find(']') + 2));
   }
   for (const std::string& o : overrides) applyOverride(doc, o);
   Scene scene = readScene(doc, file);
@@ -344,7 +418,7 @@ Json derivedValues(const Scene& scene) {
 
 std::uint64_t stepsPerFrame(const Scene& scene) {
   const double n = 1.0 / (scene.time.frameRate * scene.solver.timeStep);
-  return std::max<std::uint64_t>(1, std::uint64_t(std::llround(n)));
+  return std::max<std::uint64_t>(1, std::uint64_t(std::llround(std::min(n, 1e18))));
 }
 
 std::uint64_t totalSteps(const Scene& scene) {

@@ -19,7 +19,8 @@ std::string dump(const Json& j) {
     s << j.get<double>();
     return s.str();
   }
-  return j.dump();
+  // Invalid UTF-8 in a string shown as U+FFFD: a message must not throw.
+  return j.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
 void requireType(const Json& j, Json::value_t type, const char* name, const std::string& path) {

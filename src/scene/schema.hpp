@@ -6,6 +6,7 @@
 //
 // Defaults are the struct's own member initialisers: a missing optional key keeps them.
 
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -109,7 +110,8 @@ class Object {
     return add(
         std::move(key), "integer", "", range, spec.doc, spec.required,
         [m, spec](const Json& j, T& t, const std::string& p) {
-          if (!j.is_number_integer() && !(j.is_number_float() && double(j) == double(std::int64_t(double(j)))))
+          // (Integral doubles checked without a cast: 1e308 does not fit an int64_t.)
+          if (!j.is_number_integer() && !(j.is_number_float() && std::trunc(double(j)) == double(j)))
             throw PathError(p, "must be an integer, got " + dump(j));
           const double v = j.get<double>();
           if (v < spec.min || v > spec.max)
