@@ -438,8 +438,9 @@ void MixtureSolver::checkHealth() const {
       }
     }
   });
+  if (first.empty()) return;  // no particles (an emitter's scene before it pours)
   const Index bad = *std::min_element(first.begin(), first.end());
-  if (first.empty() || bad == n) return;
+  if (bad == n) return;
   std::ostringstream msg;
   msg << "the simulation blew up at step " << steps_ << " (t = " << time() << " s): particle "
       << store_.get(fields_.id)[bad] << " at (" << x[bad].x << ", " << x[bad].y << ", " << x[bad].z
