@@ -162,7 +162,7 @@ CheckpointHeader Simulation::checkpointHeader() const {
   return h;
 }
 
-void Simulation::saveState(ByteWriter& out) const {
+void Simulation::saveState(ByteWriter& out, double wallSeconds) const {
   if (!loop_) throw std::logic_error("Simulation::saveState: the run has not started");
   const RunLoop& l = *loop_;
   for (std::uint64_t v : {l.total, l.done, l.frames, l.frameSteps}) out.put(v);
@@ -175,22 +175,18 @@ void Simulation::saveState(ByteWriter& out) const {
   out.put<std::uint64_t>(l.warnings.size());
   for (const std::string& w : l.warnings) out.putString(w);
   l.energy->save(out);
-  out.put(l.wallBefore);
+  out.put(l.wallBefore + wallSeconds);
   out.putVector(volume0_);
   solver_->saveState(out);
 }
 
 void Simulation::writeCheckpoint(RunOutput& output, double wallSeconds) {
-  // The wall time so far goes into the checkpoint, so that a resumed run's summary counts it.
-  const double before = loop_->wallBefore;
-  loop_->wallBefore = before + wallSeconds;
   ByteWriter out;
   // Once, the size it will take (the fields and the sort's cells, and a margin for the rest):
   // a buffer grown by doubling would hold up to twice the state at its peak.
   const MixtureSolver::MemoryUse m = solver_->memoryUse();
   out.reserve(m.fields + m.sort + (std::size_t(1) << 16));
-  saveState(out);
-  loop_->wallBefore = before;
+  saveState(out, wallSeconds);
   output.saveState(out);
   output.writeCheckpoint(checkpointHeader(), out.bytes());
 }

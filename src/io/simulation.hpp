@@ -87,8 +87,9 @@ class Simulation {
                 const std::function<void(const FrameRecord&)>& onFrame = {}, const RunControl& control = {});
 
   // The run's state now (between steps of run(), or before it), as a checkpoint's payload less
-  // the output's part: the loop's counters and sums, the energy watch, the solver.
-  void saveState(ByteWriter& out) const;
+  // the output's part: the loop's counters and sums, the energy watch, the solver. `wallSeconds`:
+  // the wall time of this run() so far, added to that of the runs it resumed.
+  void saveState(ByteWriter& out, double wallSeconds = 0) const;
   // Takes a checkpoint's payload (up to the output's part, which RunOutput::resume reads next);
   // throws StreamError where it does not fit this scene's solver.
   void restore(ByteReader& in);
