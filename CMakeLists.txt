@@ -8,28 +8,37 @@ option(MIXSPH_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(MIXSPH_WERROR "Treat warnings as errors" OFF)
 option(MIXSPH_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(MIXSPH_FUZZ "Build the libFuzzer target scene_fuzzer of the scene loader (Clang only; docs/fuzzing.md)" OFF)
+option(MIXSPH_BUILD_PYTHON "Build the Python module mixsph (pybind11; docs/library.md)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The Python module is a shared library that holds the static ones: they are compiled as PIC.
+# -fno-semantic-interposition (below) keeps calls within the libraries direct and inlinable.
+if(MIXSPH_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+
+include(GNUInstallDirs)
 
 find_package(OpenMP REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 
-# Options every target of the project shares.
+# Options every target of the project shares. Warnings, tuning and sanitizers are the build's
+# own (BUILD_INTERFACE); a program built against the installed package (cmake/package.cmake)
+# gets only what the headers need: the precision, OpenMP and the include path.
 add_library(mixsph_options INTERFACE)
-target_compile_options(mixsph_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-sign-compare
-                                                 -Wno-missing-field-initializers)
+set(mixsph_build_flags -Wall -Wextra -Wpedantic -Wshadow -Wno-sign-compare -Wno-missing-field-initializers)
 if(MIXSPH_WERROR)
-  target_compile_options(mixsph_options INTERFACE -Werror)
+  list(APPEND mixsph_build_flags -Werror)
 endif()
 if(MIXSPH_NATIVE)
-  target_compile_options(mixsph_options INTERFACE $<$<CONFIG:Release,RelWithDebInfo>:-march=native>)
+  list(APPEND mixsph_build_flags $<$<CONFIG:Release,RelWithDebInfo>:-march=native>)
 endif()
 if(MIXSPH_DOUBLE)
   target_compile_definitions(mixsph_options INTERFACE MIXSPH_DOUBLE)
@@ -38,20 +47,25 @@ if(MIXSPH_SANITIZE)
   # Undefined behaviour stops the program, as an address error does (scripts/test.sh --sanitize);
   # float-cast-overflow (a double out of an integer's range cast to it) is not in GCC's
   # `undefined`.
-  target_compile_options(mixsph_options INTERFACE -fsanitize=address,undefined,float-cast-overflow
-                                                   -fno-omit-frame-pointer -fno-sanitize-recover=undefined,float-cast-overflow)
-  target_link_options(mixsph_options INTERFACE -fsanitize=address,undefined,float-cast-overflow)
+  list(APPEND mixsph_build_flags -fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+       -fno-sanitize-recover=undefined,float-cast-overflow)
+  target_link_options(mixsph_options INTERFACE $<BUILD_INTERFACE:-fsanitize=address,undefined,float-cast-overflow>)
 endif()
 if(MIXSPH_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(WARNING "MIXSPH_FUZZ needs Clang's libFuzzer (-DCMAKE_CXX_COMPILER=clang++): scene_fuzzer is not built")
 elseif(MIXSPH_FUZZ)
   # Coverage for libFuzzer in all the project's code; the fuzzer's own link adds its main.
-  target_compile_options(mixsph_options INTERFACE -fsanitize=fuzzer-no-link)
+  list(APPEND mixsph_build_flags -fsanitize=fuzzer-no-link)
 endif()
 # sqrt without errno: lets the compiler emit the bare instruction in the neighbour loops.
-target_compile_options(mixsph_options INTERFACE -fno-math-errno)
+list(APPEND mixsph_build_flags -fno-math-errno)
+if(MIXSPH_BUILD_PYTHON AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND mixsph_build_flags -fno-semantic-interposition)
+endif()
+target_compile_options(mixsph_options INTERFACE "$<BUILD_INTERFACE:${mixsph_build_flags}>")
 target_link_libraries(mixsph_options INTERFACE OpenMP::OpenMP_CXX)
-target_include_directories(mixsph_options INTERFACE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(mixsph_options INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mixsph>)
 
 # What the build was made with, recorded beside every run. The commit is looked up at every
 # build (cmake/build_commit.cmake), the rest when configuring.
@@ -168,3 +182,8 @@ include(cmake/output_formats.cmake)
 include(cmake/render.cmake)
 include(cmake/plot.cmake)
 include(cmake/experiments.cmake)
+
+# cmake --install: the library as a CMake package (find_package(mixsph), mixsph::mixsph), its
+# headers and the program.
+include(cmake/package.cmake)
+include(cmake/python.cmake)

@@ -15,6 +15,8 @@ packages=(
   zlib1g-dev                    # checkpoints (CRC-32)
   python3-vtk9                  # tests read .vtu frames back with VTK's reader
   libtinyobjloader-dev          # OBJ meshes (src/geometry)
+  pybind11-dev python3-dev      # the Python module (python/)
+  python3-numpy python3-pytest  # ... its arrays, and its tests (tests/python)
 )
 
 missing=()

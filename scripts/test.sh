@@ -37,7 +37,7 @@ export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
 # MIXSPH_SANITIZE: -fsanitize=address,undefined,float-cast-overflow, no recovery (CMakeLists.txt).
 # -O1 -g1 compiles in about half the time of -O2 -g and runs about as fast under the sanitizers.
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-  -DMIXSPH_SANITIZE=ON -DMIXSPH_NATIVE=OFF -DMIXSPH_BUILD_BENCH=OFF
+  -DMIXSPH_SANITIZE=ON -DMIXSPH_NATIVE=OFF -DMIXSPH_BUILD_BENCH=OFF -DMIXSPH_BUILD_PYTHON=OFF
 # Only what runs: the program and the unit tests' executables (tests that are not built are
 # left out of ctest -L unit).
 mapfile -t unit_targets < <(grep -hoE 'mixsph_test\([A-Za-z0-9_]+ +unit' tests/CMakeLists.txt cmake/*.cmake |

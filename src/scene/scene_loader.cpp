@@ -369,7 +369,12 @@ Scene loadScene(const std::string& file, const std::vector<std::string>& overrid
   if (!in) throw InputError(file, "cannot open the scene file");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  return parseScene(buffer.str(), file, std::filesystem::absolute(std::filesystem::path(file)).parent_path().string(),
+                    overrides);
+}
+
+Scene parseScene(const std::string& text, const std::string& file, const std::string& base,
+                 const std::vector<std::string>& overrides) {
   if (const std::size_t at = nestedTooDeep(text); at != std::string::npos)
     throw InputError(file, kTooDeep + " at " + lineAndColumn(text, at));
   Json doc;
@@ -388,7 +393,7 @@ Scene loadScene(const std::string& file, const std::vector<std::string>& overrid
   Scene scene = readScene(doc, file);
   // Mesh and image files are named relative to the scene file; the resolved scene names them by
   // absolute path, so that a run's scene.json loads (and --resume finds them) from anywhere.
-  const std::filesystem::path folder = std::filesystem::absolute(std::filesystem::path(file)).parent_path();
+  const std::filesystem::path folder = std::filesystem::absolute(std::filesystem::path(base));
   auto resolve = [&](ShapeSpec& shape) {
     if (!shape.file.empty() && std::filesystem::path(shape.file).is_relative())
       shape.file = (folder / shape.file).lexically_normal().string();

@@ -23,6 +23,10 @@ Scene readScene(const schema::Json& doc, const std::string& where);
 
 // Reads a scene file, applies the overrides in order, then readScene().
 Scene loadScene(const std::string& file, const std::vector<std::string>& overrides = {});
+// The same for a scene's JSON text held in memory (the Python module's dicts): `where` names it
+// in messages, and mesh and image files named by relative path are looked for in the folder `base`.
+Scene parseScene(const std::string& text, const std::string& where, const std::string& base,
+                 const std::vector<std::string>& overrides = {});
 
 // The resolved scene as JSON: every parameter, defaults included; a valid scene file itself.
 schema::Json resolvedScene(const Scene& scene);
