@@ -16,7 +16,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # The Python module is a shared library that holds the static ones: they are compiled as PIC.
 # -fno-semantic-interposition (below) keeps calls within the libraries direct and inlinable.
-if(MIXSPH_BUILD_PYTHON)
+if(MIXSPH_BUILD_PYTHON AND NOT MIXSPH_SANITIZE)  # no module under the sanitizers (cmake/python.cmake)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -59,7 +59,7 @@ elseif(MIXSPH_FUZZ)
 endif()
 # sqrt without errno: lets the compiler emit the bare instruction in the neighbour loops.
 list(APPEND mixsph_build_flags -fno-math-errno)
-if(MIXSPH_BUILD_PYTHON AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+if(CMAKE_POSITION_INDEPENDENT_CODE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   list(APPEND mixsph_build_flags -fno-semantic-interposition)
 endif()
 target_compile_options(mixsph_options INTERFACE "$<BUILD_INTERFACE:${mixsph_build_flags}>")

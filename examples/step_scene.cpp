@@ -18,6 +18,8 @@
 
 namespace {
 
+constexpr const char* kUsage = "usage: step_scene SCENE.json [STEPS] [--set key=value]... [--threads N] [--ply FILE]";
+
 struct Options {
   std::string scene, ply;
   unsigned long steps = 100;
@@ -43,12 +45,10 @@ Options parse(int argc, char** argv) {
       o.steps = std::stoul(arg);
       haveSteps = true;
     } else {
-      throw mixsph::InputError("",
-                               "usage: step_scene SCENE.json [STEPS] [--set key=value]... [--threads N] [--ply FILE]");
+      throw mixsph::InputError("", kUsage);
     }
   }
-  if (o.scene.empty())
-    throw mixsph::InputError("", "usage: step_scene SCENE.json [STEPS] [--set key=value]... [--ply FILE]");
+  if (o.scene.empty()) throw mixsph::InputError("", kUsage);
   return o;
 }
 

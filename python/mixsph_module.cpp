@@ -50,6 +50,17 @@ std::string pathString(const py::object& value, const char* what) {
   return path.cast<std::string>();
 }
 
+class PySimulation;
+MixtureSolver& solverOf(const py::object& self);
+
+// A per-particle column of one value (density, pressure, id) as an (n,) view.
+template <class T>
+py::array columnView(const py::object& self, FieldId<T> FluidFields::*field) {
+  const MixtureSolver& solver = solverOf(self);
+  const auto column = solver.store().get(solver.fields().*field);
+  return view(column.data(), {py::ssize_t(column.size())}, {1}, self);
+}
+
 class PySimulation {
  public:
   PySimulation(const py::object& scene, const std::vector<std::string>& overrides, int threads,
@@ -97,6 +108,10 @@ class PySimulation {
  private:
   std::unique_ptr<Simulation> sim_;
 };
+
+MixtureSolver& solverOf(const py::object& self) {
+  return self.cast<PySimulation&>().solver();
+}
 
 py::dict diagnostics(const MixtureSolver& solver) {
   const MixtureDiagnostics d = diagnose(solver);
@@ -180,7 +195,7 @@ storage: read them before the next step, or copy them (numpy.array(a)).)")
       .def_property_readonly(
           "positions",
           [](py::object self) {
-            MixtureSolver& solver = self.cast<PySimulation&>().solver();
+            MixtureSolver& solver = solverOf(self);
             const auto x = solver.store().get(solver.fields().x);
             const py::ssize_t n = x.size();
             return py::make_tuple(view(x.x, {n}, {1}, self), view(x.y, {n}, {1}, self), view(x.z, {n}, {1}, self));
@@ -189,7 +204,7 @@ storage: read them before the next step, or copy them (numpy.array(a)).)")
       .def_property_readonly(
           "velocity",
           [](py::object self) {
-            MixtureSolver& solver = self.cast<PySimulation&>().solver();
+            MixtureSolver& solver = solverOf(self);
             const auto u = solver.store().get(solver.fields().u);
             return view(reinterpret_cast<const Real*>(u.data()), {py::ssize_t(u.size()), 3}, {3, 1}, self);
           },
@@ -197,7 +212,7 @@ storage: read them before the next step, or copy them (numpy.array(a)).)")
       .def_property_readonly(
           "alpha",
           [](py::object self) {
-            MixtureSolver& solver = self.cast<PySimulation&>().solver();
+            MixtureSolver& solver = solverOf(self);
             const auto a = solver.store().get(solver.fields().alpha);
             const py::ssize_t K = solver.phases().count();
             return view(a.data(), {py::ssize_t(solver.particleCount()), K}, {K, 1}, self);
@@ -206,7 +221,7 @@ storage: read them before the next step, or copy them (numpy.array(a)).)")
       .def_property_readonly(
           "phase_velocities",
           [](py::object self) {
-            MixtureSolver& solver = self.cast<PySimulation&>().solver();
+            MixtureSolver& solver = solverOf(self);
             const auto uk = solver.store().get(solver.fields().uk);
             const py::ssize_t K = solver.phases().count();
             return view(reinterpret_cast<const Real*>(uk.data()), {py::ssize_t(solver.particleCount()), K, 3},
@@ -214,28 +229,13 @@ storage: read them before the next step, or copy them (numpy.array(a)).)")
           },
           "(n, K, 3): the phase velocities u_k (m/s).")
       .def_property_readonly(
-          "density",
-          [](py::object self) {
-            MixtureSolver& solver = self.cast<PySimulation&>().solver();
-            const auto rho = solver.store().get(solver.fields().rho);
-            return view(rho.data(), {py::ssize_t(rho.size())}, {1}, self);
-          },
+          "density", [](const py::object& self) { return columnView(self, &FluidFields::rho); },
           "(n,): the density estimate rho_i of the last step (kg/m^3).")
       .def_property_readonly(
-          "pressure",
-          [](py::object self) {
-            MixtureSolver& solver = self.cast<PySimulation&>().solver();
-            const auto p = solver.store().get(solver.fields().p);
-            return view(p.data(), {py::ssize_t(p.size())}, {1}, self);
-          },
+          "pressure", [](const py::object& self) { return columnView(self, &FluidFields::p); },
           "(n,): the pressure of the last step (Pa).")
       .def_property_readonly(
-          "ids",
-          [](py::object self) {
-            MixtureSolver& solver = self.cast<PySimulation&>().solver();
-            const auto id = solver.store().get(solver.fields().id);
-            return view(id.data(), {py::ssize_t(id.size())}, {1}, self);
-          },
+          "ids", [](const py::object& self) { return columnView(self, &FluidFields::id); },
           "(n,): each particle's stable id (0..N0-1 at the start, then in order of emission).")
       .def(
           "diagnostics", [](PySimulation& s) { return diagnostics(s.solver()); },

@@ -373,26 +373,27 @@ Scene loadScene(const std::string& file, const std::vector<std::string>& overrid
                     overrides);
 }
 
-Scene parseScene(const std::string& text, const std::string& file, const std::string& base,
+Scene parseScene(const std::string& text, const std::string& where, const std::string& base,
                  const std::vector<std::string>& overrides) {
   if (const std::size_t at = nestedTooDeep(text); at != std::string::npos)
-    throw InputError(file, kTooDeep + " at " + lineAndColumn(text, at));
+    throw InputError(where, kTooDeep + " at " + lineAndColumn(text, at));
   Json doc;
   try {
     doc = Json::parse(text);
   } catch (const Json::parse_error& e) {
     std::string what = e.what();
     const auto colon = what.find("syntax error");
-    throw InputError(file, "not valid JSON at " + lineAndColumn(text, e.byte == 0 ? 0 : e.byte - 1) + ": " +
-                               (colon == std::string::npos ? what : what.substr(colon)));
+    throw InputError(where, "not valid JSON at " + lineAndColumn(text, e.byte == 0 ? 0 : e.byte - 1) + ": " +
+                                (colon == std::string::npos ? what : what.substr(colon)));
   } catch (const Json::out_of_range& e) {  // a number beyond the doubles ("1e999")
     const std::string what = e.what();
-    throw InputError(file, "not valid JSON: " + what.substr(what.find(']') + 2));
+    throw InputError(where, "not valid JSON: " + what.substr(what.find(']') + 2));
   }
   for (const std::string& o : overrides) applyOverride(doc, o);
-  Scene scene = readScene(doc, file);
-  // Mesh and image files are named relative to the scene file; the resolved scene names them by
-  // absolute path, so that a run's scene.json loads (and --resume finds them) from anywhere.
+  Scene scene = readScene(doc, where);
+  // Mesh and image files are named relative to `base` (the scene file's folder); the resolved
+  // scene names them by absolute path, so that a run's scene.json loads (and --resume finds
+  // them) from anywhere.
   const std::filesystem::path folder = std::filesystem::absolute(std::filesystem::path(base));
   auto resolve = [&](ShapeSpec& shape) {
     if (!shape.file.empty() && std::filesystem::path(shape.file).is_relative())
