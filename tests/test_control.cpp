@@ -6,9 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <random>
 
 #include "control/control_particles.hpp"
 #include "control/pattern_field.hpp"
@@ -243,6 +245,52 @@ TEST(Controls, APatternPngIsReadAsGreyLevels) {
   EXPECT_THROW(readGreyPng(test::sourceDir() + "/data/missing.png"), InputError);
 }
 
+namespace {
+
+// The near field of `cp` on fluid particles at `points` (sorted by cell into `sorted`) holding
+// phase 0 at the fractions `alpha`: the acceleration of phase 0 of each sorted particle (that of
+// phase 1 must stay zero).
+std::vector<Vec3> nearField(ControlParticles& cp, const UniformGrid& grid, const CubicSplineKernel& kernel, double t,
+                            const std::vector<Vec3>& points, const std::vector<Real>& alpha, Vec3Columns& sorted,
+                            int threads = 0) {
+  CellSort sort;
+  Vec3Columns raw(points);
+  sort.sort({threads}, grid, Box{{-1e9, -1e9, -1e9}, {1e9, 1e9, 1e9}}, raw.view());
+  sorted = Vec3Columns();
+  const std::size_t n = points.size();
+  std::vector<Real> a(2 * n), rhoM(n, 1000), rho(n, 1000);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Index i = sort.order()[k];
+    sorted.push_back(raw[i]);
+    a[2 * k] = alpha[i], a[2 * k + 1] = 1 - alpha[i];
+  }
+  std::vector<Vec3> uk(2 * n), accel(2 * n);
+  const std::vector<Real> rhoK{1000, 1000};
+  ControlState s;
+  s.time = t;
+  s.phases = 2;
+  s.rhoK = rhoK;
+  s.threshold = Real(1e-6);
+  s.V0 = Real(1e-6);
+  s.grid = &grid;
+  s.kernel = &kernel;
+  s.x = sorted.view();
+  s.cellStart = sort.cellStart();
+  s.alpha = a;
+  s.rhoM = rhoM;
+  s.rho = rho;
+  s.uk = uk;
+  cp.add({threads}, s, 0, Real(1), accel);
+  std::vector<Vec3> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(accel[2 * i + 1], Vec3{});
+    out.push_back(accel[2 * i]);
+  }
+  return out;
+}
+
+}  // namespace
+
 TEST(Controls, ControlParticlesPullTheirPhaseAndWeakenWhereItGathers) {
   // One control particle at the origin, fluid particles around it: the force on a particle
   // points to the control particle, and an empty neighbourhood (fake density 0) pulls
@@ -251,34 +299,8 @@ TEST(Controls, ControlParticlesPullTheirPhaseAndWeakenWhereItGathers) {
   const CubicSplineKernel kernel(Real(0.02));
   const UniformGrid grid({-0.1, -0.1, -0.1}, {0.1, 0.1, 0.1}, 0.02);
   auto accelerationAt = [&](const std::vector<Vec3>& points, Real alpha) {
-    CellSort sort;
-    Vec3Columns raw(points), sorted;
-    sort.sort({}, grid, Box{{-1, -1, -1}, {1, 1, 1}}, raw.view());
-    for (Index i : sort.order()) sorted.push_back(raw[i]);
-    const std::size_t n = points.size();
-    std::vector<Real> a(2 * n), rhoM(n, 1000), rho(n, 1000);
-    for (std::size_t i = 0; i < n; ++i) a[2 * i] = alpha, a[2 * i + 1] = 1 - alpha;
-    std::vector<Vec3> uk(2 * n), accel(2 * n);
-    const std::vector<Real> rhoK{1000, 1000};
-    ControlState s;
-    s.phases = 2;
-    s.rhoK = rhoK;
-    s.threshold = Real(1e-6);
-    s.V0 = Real(1e-6);
-    s.grid = &grid;
-    s.kernel = &kernel;
-    s.x = sorted.view();
-    s.cellStart = sort.cellStart();
-    s.alpha = a;
-    s.rhoM = rhoM;
-    s.rho = rho;
-    s.uk = uk;
-    cp.add({}, s, 0, Real(1), accel);
-    std::vector<Vec3> out;
-    for (std::size_t i = 0; i < n; ++i) {
-      EXPECT_EQ(accel[2 * i + 1], Vec3{});
-      out.push_back(accel[2 * i]);
-    }
+    Vec3Columns sorted;
+    auto out = nearField(cp, grid, kernel, 0, points, std::vector<Real>(points.size(), alpha), sorted);
     return std::make_pair(out, sorted);
   };
   const auto [lone, at] = accelerationAt({Vec3(0.01f, 0, 0)}, Real(1));
@@ -303,19 +325,93 @@ TEST(Controls, ControlParticlesPullTheirPhaseAndWeakenWhereItGathers) {
     }
 }
 
+TEST(Controls, ControlParticlesMatchTheNearFieldSummedPairByPair) {
+  // Random fluid with random fractions around two blended targets, one of them a dense
+  // cluster whose neighbourhoods hold more candidates than a cell's buffer (the row-by-row
+  // path): every fake density and force equals the SPEC sums over all pairs, in double.
+  const double h = 0.02;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Vec3d> sphere, cluster;
+  for (int k = 0; k < 300; ++k) sphere.push_back({0.1 + 0.08 * u(rng), 0.1 + 0.08 * u(rng), 0.1 + 0.08 * u(rng)});
+  for (int k = 0; k < 1500; ++k) cluster.push_back({0.2 + 0.01 * u(rng), 0.1 + 0.01 * u(rng), 0.1 + 0.01 * u(rng)});
+  const std::vector<ControlTarget> targets{{0, sphere}, {1.0, cluster}};
+  ControlParticles cp(targets, RigidMotion{}, 0.5, Real(3));
+  const CubicSplineKernel kernel{Real(h)};
+  const UniformGrid grid({0, 0, 0}, {0.3, 0.3, 0.3}, h);
+  std::vector<Vec3> points;
+  std::vector<Real> alpha;
+  for (int k = 0; k < 6000; ++k) {
+    points.push_back(Vec3(Real(0.3 * u(rng)), Real(0.3 * u(rng)), Real(0.3 * u(rng))));
+    alpha.push_back(k % 7 == 0 ? Real(0) : Real(u(rng)));
+  }
+  for (const double t : {0.5, 1.2, 1.3}) {  // the sphere alone, then blending: placed, then reweighted
+    Vec3Columns sorted;
+    const std::vector<Vec3> a = nearField(cp, grid, kernel, t, points, alpha, sorted);
+    std::vector<Real> sortedAlpha(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i)
+      for (std::size_t q = 0; q < points.size(); ++q)
+        if (points[q] == sorted[Index(i)]) sortedAlpha[i] = alpha[q];
+    const std::vector<double> w = cp.targetWeights(t);
+    std::vector<Vec3d> cx;
+    std::vector<double> cw, rho;
+    for (std::size_t k = 0; k < targets.size(); ++k)
+      if (w[k] > 0)
+        for (const Vec3d& p : targets[k].points) cx.push_back(p), cw.push_back(w[k]);
+    ASSERT_EQ(cp.positions().size(), Index(cx.size()));
+    for (const Vec3d& c : cx) {
+      double sum = 0;
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const double r = norm(Vec3d(sorted[Index(i)]) - c);
+        if (r < h) sum += sortedAlpha[i] * double(kernel.W(Real(r)));
+      }
+      rho.push_back(1e-6 * sum);
+    }
+    // The solver's control particles are sorted by cell: match them by position.
+    std::map<std::array<Real, 3>, std::size_t> slot;
+    for (std::size_t j = 0; j < cx.size(); ++j) slot[{Real(cx[j].x), Real(cx[j].y), Real(cx[j].z)}] = j;
+    for (Index j = 0; j < cp.positions().size(); ++j) {
+      const Vec3 p = cp.positions()[j];
+      const std::size_t ref = slot.at({p.x, p.y, p.z});
+      EXPECT_NEAR(cp.fakeDensities()[j], rho[ref], 1e-5 * rho[ref] + 1e-9);
+      EXPECT_EQ(cp.weights()[j], Real(cw[ref]));
+    }
+    double worst = 0, largest = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      Vec3d f{};
+      const Vec3d xi(sorted[Index(i)]);
+      if (sortedAlpha[i] >= Real(1e-6))
+        for (std::size_t j = 0; j < cx.size(); ++j) {
+          const Vec3d d = xi - cx[j];
+          const double r = norm(d);
+          if (r < h && r > 1e-6 * h) f -= d * (cw[j] * 3 / (rho[j] + 0.1) * std::cos(M_PI * r / (4 * h)) / r);
+        }
+      worst = std::max(worst, norm(Vec3d(a[i]) - f));
+      largest = std::max(largest, norm(f));
+    }
+    EXPECT_GT(largest, 1.0) << "t = " << t;
+    EXPECT_LT(worst, 1e-4 * largest) << "t = " << t;
+  }
+}
+
 TEST(Controls, TargetsFollowOneAnotherAndBlend) {
   ControlParticles cp({{0, {{0, 0, 0}}}, {1.0, {{1, 0, 0}}}, {2.0, {{2, 0, 0}}}}, RigidMotion{}, 0.5, Real(1));
   EXPECT_EQ(cp.targetWeights(0.5), (std::vector<double>{1, 0, 0}));
   EXPECT_EQ(cp.targetWeights(1.25), (std::vector<double>{0.5, 0.5, 0}));
   EXPECT_EQ(cp.targetWeights(1.6), (std::vector<double>{0, 1, 0}));
   EXPECT_EQ(cp.targetWeights(3.0), (std::vector<double>{0, 0, 1}));
-  const ControlWindow w{1.0, 2.0, 0.25};
+  const ControlWindow w{1.0, 2.0, 0.25, 0.25};
   EXPECT_EQ(w.weight(0.9), 0.0);
   EXPECT_EQ(w.weight(1.0), 0.0);
   EXPECT_NEAR(w.weight(1.125), 0.5, 1e-12);
   EXPECT_EQ(w.weight(1.5), 1.0);
   EXPECT_NEAR(w.weight(1.875), 0.5, 1e-12);
   EXPECT_EQ(w.weight(2.0), 0.0);
+  // A slow fade in, a sudden release.
+  const ControlWindow slow{1.0, 2.0, 0.5, 0};
+  EXPECT_NEAR(slow.weight(1.25), 0.5, 1e-12);
+  EXPECT_EQ(slow.weight(1.999), 1.0);
+  EXPECT_EQ(slow.weight(2.0), 0.0);
 }
 
 TEST(Controls, BadControlsAreRefusedNamingTheField) {
@@ -327,6 +423,7 @@ TEST(Controls, BadControlsAreRefusedNamingTheField) {
   const std::vector<Case> cases{
       {{attract + "}]", "controls[0].phase=purple"}, "controls[0].phase", "unknown phase \"purple\"; valid: red"},
       {{attract + R"(, "start": 0.5, "end": 0.2}])"}, "controls[0].end", "must be after `start`"},
+      {{attract + R"(, "end": 1, "ramp": 0.5, "release": 0.6}])"}, "controls[0].release", "must fit between"},
       {{attract + R"(, "region": [{"type": "box", "min": [0, 0, 0], "max": [0.1, 0, 0.1]}]}])"},
        "controls[0].region[0]", "no volume"},
       {{R"(controls=[{"type": "pattern", "phase": "red", "image": "/nowhere/p.png", "origin": [0, 0, 0],

@@ -5,6 +5,8 @@
 #include <limits>
 #include <numbers>
 
+#include "neighbors/neighbor_lanes.hpp"
+
 namespace mixsph {
 
 namespace {
@@ -13,6 +15,22 @@ namespace {
 inline Real cosQuarter(Real x) {
   const Real x2 = x * x;
   return Real(1) + x2 * (Real(-1.0 / 2) + x2 * (Real(1.0 / 24) + x2 * Real(-1.0 / 720)));
+}
+
+// Gathers into buf the points of cell c's neighbourhood within h of the box `near`, with the
+// kLanes slots after the last moved more than h from every point of the box, so that a loop
+// over whole groups of kLanes sums nothing for them; false if they do not fit (buf unused).
+bool gatherNear(const UniformGrid& grid, Index c, ConstVec3ArrayView points, const Index* cellStart,
+                const Bounds& near, Real h, CandidateBuffer& buf) {
+  const auto& d = grid.dims();
+  const int x = int(c % Index(d[0])), y = int((c / Index(d[0])) % Index(d[1])), z = int(c / (Index(d[0]) * Index(d[1])));
+  if (!gatherCandidates(grid, x, y, z, points, cellStart, near, h * h, buf)) return false;
+  for (Index o = buf.count; o < buf.count + kLanes; ++o) {
+    buf.x[o] = near.lo.x - 2 * h;
+    buf.y[o] = near.lo.y - 2 * h;
+    buf.z[o] = near.lo.z - 2 * h;
+  }
+  return true;
 }
 
 }  // namespace
@@ -44,16 +62,27 @@ void ControlParticles::targetWeights(double t, std::vector<double>& w) const {
 void ControlParticles::place(const ExecutionPolicy& policy, double t, const UniformGrid& grid) {
   targetWeights(t, weights_);
   const std::vector<double>& w = weights_;
-  if (still_ && w == placedWeights_) return;
+  if (still_ && w.size() == placedWeights_.size()) {
+    // Still targets: the same ones pulling, the particles stay where they were sorted; only
+    // the weights change (during a blend).
+    bool samePulling = true;
+    for (std::size_t i = 0; i < w.size(); ++i) samePulling = samePulling && (w[i] > 0) == (placedWeights_[i] > 0);
+    if (samePulling) {
+      if (w != placedWeights_)
+        for (std::size_t j = 0; j < weight_.size(); ++j) weight_[j] = Real(w[target_[j]]);
+      placedWeights_ = w;
+      return;
+    }
+  }
   placedWeights_ = w;
   const RigidState pose = motion_.state(t);
   posed_.resize(0);
-  posedWeight_.clear();
+  posedTarget_.clear();
   for (std::size_t i = 0; i < targets_.size(); ++i) {
     if (w[i] <= 0) continue;
     for (const Vec3d& p : targets_[i].points) {
       posed_.push_back(Vec3(pose.position(p)));
-      posedWeight_.push_back(Real(w[i]));
+      posedTarget_.push_back(Index(i));
     }
   }
   const double big = std::numeric_limits<double>::max();
@@ -61,6 +90,7 @@ void ControlParticles::place(const ExecutionPolicy& policy, double t, const Unif
   const Index m = posed_.size();
   sorted_.resize(m);
   weight_.resize(m);
+  target_.resize(m);
   density_.resize(m);
   const auto order = sort_.order();
   const auto to = sorted_.view();
@@ -68,7 +98,8 @@ void ControlParticles::place(const ExecutionPolicy& policy, double t, const Unif
   reach_ = Aabb{};
   for (Index j = 0; j < m; ++j) {
     to.set(j, from[order[j]]);
-    weight_[j] = posedWeight_[order[j]];
+    target_[j] = posedTarget_[order[j]];
+    weight_[j] = Real(w[target_[j]]);
     reach_.grow(Vec3d(to[j]));
   }
 }
@@ -76,48 +107,103 @@ void ControlParticles::place(const ExecutionPolicy& policy, double t, const Unif
 void ControlParticles::add(const ExecutionPolicy& policy, const ControlState& s, Index phase, Real weight,
                            std::span<Vec3> accel) {
   const UniformGrid& grid = *s.grid;
-  const Real h = s.kernel->supportRadius(), h2 = h * h;
+  const CubicSplineKernel& kernel = *s.kernel;
+  const Real h = kernel.supportRadius(), h2 = h * h;
   place(policy, s.time, grid);
   const Index m = sorted_.size();
   if (m == 0) return;
   const Index K = s.phases;
   const auto cx = sorted_.view();
   const auto cellOf = sort_.cellStart();
-  // Fake densities: rho_j = V0 sum_i alpha_k,i W_ji over the fluid around control particle j.
-  forEachParticle(policy, m, [&](Index j) {
-    const Vec3 xj = cx[j];
-    Real sum = 0;
-    grid.forEachNeighborRow(xj, [&](Index c0, Index c1) {
-      for (Index i = s.cellStart[c0]; i < s.cellStart[c1 + 1]; ++i) {
-        const Real r2 = squaredNorm(s.x[i] - xj);
-        if (r2 < h2) sum += s.alpha[std::size_t(i) * K + phase] * s.kernel->W(std::sqrt(r2));
+  buffers_.resize(std::size_t(resolvedThreadCount(policy)));
+  coef_.resize(m);
+  // Fake densities: rho_j = V0 sum_i alpha_k,i W_ji over the fluid around control particle j,
+  // a control cell at a time: its neighbourhood's fluid gathered once (near the cell's control
+  // particles), then each of them sums over it in kLanes partial sums. W is 0 beyond h, so
+  // every candidate is summed without a test.
+  forEachSegment(policy, cellOf, [&](Index c) {
+    const Index j0 = cellOf[c], j1 = cellOf[c + 1];
+    if (j0 == j1) return;
+    CandidateBuffer& buf = buffers_[std::size_t(teamThread())];
+    const Bounds near = boundsOf(cx, j0, j1);
+    const bool buffered = gatherNear(grid, c, s.x, s.cellStart.data(), near, h, buf);
+    for (Index j = j0; j < j1; ++j) {
+      const Vec3 xj = cx[j];
+      Real sum = 0;
+      if (buffered) {
+        Real part[kLanes] = {};
+        for (Index g = 0; g < buf.count; g += kLanes)
+          for (int t = 0; t < kLanes; ++t) {
+            const Index o = g + Index(t);
+            const Real dx = xj.x - buf.x[o], dy = xj.y - buf.y[o], dz = xj.z - buf.z[o];
+            part[t] += s.alpha[std::size_t(buf.index[o]) * K + phase] * kernel.W(std::sqrt(dx * dx + dy * dy + dz * dz));
+          }
+        sum = laneSum(part);
+      } else {
+        grid.forEachNeighborRow(xj, [&](Index c0, Index c1) {
+          for (Index i = s.cellStart[c0]; i < s.cellStart[c1 + 1]; ++i)
+            sum += s.alpha[std::size_t(i) * K + phase] * kernel.W(std::sqrt(squaredNorm(s.x[i] - xj)));
+        });
       }
-    });
-    density_[j] = s.V0 * sum;
+      density_[j] = s.V0 * sum;
+      coef_[j] = weight_[j] * k2_ / (density_[j] + k3_);
+    }
   });
-  // The force: over the control particles around each fluid particle holding the phase.
+  // The force: over the control particles around each fluid particle holding the phase inside
+  // the control particles' box grown by h, a fluid cell at a time as above.
   const Aabb reach = reach_.expanded(h);
-  const Real quarterPiOverH = Real(std::numbers::pi / 4) / h;
-  forEachParticle(policy, Index(s.rhoM.size()), [&](Index i) {
-    if (s.alpha[std::size_t(i) * K + phase] < s.threshold) return;
-    const Vec3 xi = s.x[i];
-    if (!reach.contains(Vec3d(xi))) return;
-    Vec3 f{};
-    grid.forEachNeighborRow(xi, [&](Index c0, Index c1) {
-      for (Index j = cellOf[c0]; j < cellOf[c1 + 1]; ++j) {
-        const Vec3 d = xi - cx[j];
-        const Real r2 = squaredNorm(d);
-        if (r2 >= h2 || r2 <= Real(1e-12) * h2) continue;
-        const Real r = std::sqrt(r2);
-        f -= d * (weight_[j] * k2_ / (density_[j] + k3_) * cosQuarter(quarterPiOverH * r) / r);
+  const Real quarterPiOverH = Real(std::numbers::pi / 4) / h, tiny = Real(1e-12) * h2;
+  const auto controlled = [&](Index i) {
+    return s.alpha[std::size_t(i) * K + phase] >= s.threshold && reach.contains(Vec3d(s.x[i]));
+  };
+  // The pull of control particle j on a fluid particle at distance r2 (d = x_i - x_j),
+  // 0 beyond h and at j itself; without a branch, so that the loops over it vectorise.
+  const Real* coef = coef_.data();
+  const auto pull = [&](Index j, Real r2) {
+    const Real r = std::sqrt(std::max(r2, tiny));
+    const Real inside = Real(int(r2 < h2) & int(r2 > tiny));
+    return inside * coef[j] * cosQuarter(quarterPiOverH * r) / r;
+  };
+  forEachSegment(policy, s.cellStart, [&](Index c) {
+    const Index i0 = s.cellStart[c], i1 = s.cellStart[c + 1];
+    Index first = i0;
+    while (first < i1 && !controlled(first)) ++first;
+    if (first == i1) return;
+    CandidateBuffer& buf = buffers_[std::size_t(teamThread())];
+    const bool buffered = gatherNear(grid, c, cx, cellOf.data(), boundsOf(s.x, i0, i1), h, buf);
+    for (Index i = first; i < i1; ++i) {
+      if (!controlled(i)) continue;
+      const Vec3 xi = s.x[i];
+      Vec3 f{};
+      if (buffered) {
+        Real fx[kLanes] = {}, fy[kLanes] = {}, fz[kLanes] = {};
+        for (Index g = 0; g < buf.count; g += kLanes)
+          for (int t = 0; t < kLanes; ++t) {
+            const Index o = g + Index(t);
+            const Real dx = xi.x - buf.x[o], dy = xi.y - buf.y[o], dz = xi.z - buf.z[o];
+            const Real p = pull(buf.index[o], dx * dx + dy * dy + dz * dz);
+            fx[t] -= dx * p;
+            fy[t] -= dy * p;
+            fz[t] -= dz * p;
+          }
+        f = laneSum(fx, fy, fz);
+      } else {
+        grid.forEachNeighborRow(xi, [&](Index c0, Index c1) {
+          for (Index j = cellOf[c0]; j < cellOf[c1 + 1]; ++j) {
+            const Vec3 d = xi - cx[j];
+            f -= d * pull(j, squaredNorm(d));
+          }
+        });
       }
-    });
-    accel[std::size_t(i) * K + phase] += f * (weight * s.rho[i] / s.rhoM[i]);
+      accel[std::size_t(i) * K + phase] += f * (weight * s.rho[i] / s.rhoM[i]);
+    }
   });
 }
 
 std::size_t ControlParticles::allocatedBytes() const {
-  std::size_t bytes = sort_.allocatedBytes() + (posedWeight_.capacity() + weight_.capacity() + density_.capacity()) * sizeof(Real);
+  std::size_t bytes = sort_.allocatedBytes() + buffers_.capacity() * sizeof(CandidateBuffer);
+  bytes += (weight_.capacity() + density_.capacity() + coef_.capacity()) * sizeof(Real);
+  bytes += (posedTarget_.capacity() + target_.capacity()) * sizeof(Index);
   bytes += std::size_t(posed_.size() + sorted_.size()) * 3 * sizeof(Real);
   for (const ControlTarget& t : targets_) bytes += t.points.capacity() * sizeof(Vec3d);
   return bytes;

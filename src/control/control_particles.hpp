@@ -12,10 +12,13 @@
 // last out) linearly over b seconds from its time, both pulling meanwhile, each with its
 // weight. All targets move with one rigid motion (boundaries/wall_motion.hpp).
 //
-// Each step the control particles are posed, sorted into the solver's grid, and every pass is
-// a gather: the fake density over the fluid around each control particle, then the force over
-// the control particles around each fluid particle (only those with phase k inside the
-// control particles' bounding box grown by h). Nothing depends on the thread count.
+// Each step the control particles are posed and sorted into the solver's grid (still targets
+// only when the set of targets pulling changes), and every pass is a gather, a cell at a time:
+// the fake density over the fluid around each control particle, then the force over the
+// control particles around each fluid particle (only those with phase k inside the control
+// particles' bounding box grown by h). Each cell gathers its neighbourhood's candidates once
+// (as the neighbour search does) and its particles sum over them in kLanes partial sums, so
+// the loops vectorise. Nothing depends on the thread count.
 
 #include <span>
 #include <vector>
@@ -25,6 +28,7 @@
 #include "geometry/aabb.hpp"
 #include "mixture/phase_control.hpp"
 #include "neighbors/cell_sort.hpp"
+#include "neighbors/neighbor_list.hpp"
 
 namespace mixsph {
 
@@ -61,7 +65,10 @@ class ControlParticles {
   std::vector<double> weights_;        // of this step (scratch)
   std::vector<double> placedWeights_;  // the target weights the particles were last placed with
   Vec3Columns posed_, sorted_;
-  std::vector<Real> posedWeight_, weight_, density_;
+  std::vector<Index> posedTarget_, target_;  // the target of each control particle
+  std::vector<Real> weight_, density_;
+  std::vector<Real> coef_;                 // weight k2 / (rho_j + k3) of each control particle
+  std::vector<CandidateBuffer> buffers_;   // one per thread
   CellSort sort_;
   Aabb reach_;  // the control particles' box grown by h
 };

@@ -25,7 +25,9 @@ namespace mixsph {
 // out over `ramp` before the end (a smoothstep each way); 0 switches it on and off at once.
 struct ControlWindow {
   double start = 0, end = std::numeric_limits<double>::infinity(), ramp = 0;
-  // The control's weight at t, in [0, 1].
+  double release = 0;  // the fade out before `end`
+  // The control's weight at t, in [0, 1]: smoothsteps over `ramp` after `start` and `release`
+  // before `end`.
   double weight(double t) const;
 };
 

@@ -296,12 +296,6 @@ void NeighborList::build(const ExecutionPolicy& policy, const UniformGrid& grid,
   std::fill_n(entries_.data() + used_, kSlack, Entry(0));
 }
 
-namespace {
-
-// The bounding box of the query particles [begin, end).
-struct Bounds {
-  Vec3 lo, hi;
-};
 Bounds boundsOf(ConstVec3ArrayView q, Index begin, Index end) {
   Bounds b{q[begin], q[begin]};
   for (Index i = begin + 1; i < end; ++i) {
@@ -311,9 +305,6 @@ Bounds boundsOf(ConstVec3ArrayView q, Index begin, Index end) {
   return b;
 }
 
-// Gathers into `buf` the targets of the 27 cells around cell (cx, cy, cz) that lie within h
-// of the box `near` (only they can be within h of a point in it); false if the cells hold more
-// than the buffer does.
 bool gatherCandidates(const UniformGrid& grid, int cx, int cy, int cz, ConstVec3ArrayView t, const Index* cs,
                       const Bounds& near, Real h2, CandidateBuffer& buf) {
   const auto& d = grid.dims();
@@ -372,6 +363,8 @@ bool gatherCandidates(const UniformGrid& grid, int cx, int cy, int cz, ConstVec3
   }
   return true;
 }
+
+namespace {
 
 // Targets in the nine rows of cells around x's cell: a bound on how many a scan may write.
 Index rowCandidates(const UniformGrid& grid, const Vec3& x, const Index* cs) {

@@ -188,4 +188,17 @@ Index appendWithin(const CandidateBuffer& c, Index begin, Index end, const Vec3&
 Index appendWithinPortable(const CandidateBuffer& c, Index begin, Index end, const Vec3& x, Real h2, Index skip,
                            EntryOut out);
 
+// The bounding box of the points [begin, end) of q (begin < end).
+struct Bounds {
+  Vec3 lo, hi;
+};
+Bounds boundsOf(ConstVec3ArrayView q, Index begin, Index end);
+
+// Gathers into `buf` the targets t of the 27 cells around cell (cx, cy, cz) (cs: the targets'
+// cell starts) that lie within h of the box `near` (only they can be within h of a point in
+// it), in increasing index; false if the cells hold more than the buffer does. The 16 slots
+// after the last are zero.
+bool gatherCandidates(const UniformGrid& grid, int cx, int cy, int cz, ConstVec3ArrayView t, const Index* cs,
+                      const Bounds& near, Real h2, CandidateBuffer& buf);
+
 }  // namespace mixsph

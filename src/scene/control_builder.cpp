@@ -53,7 +53,8 @@ std::vector<Vec3d> fillRegion(const Region& region, const Lattice& lattice) {
 }
 
 std::unique_ptr<PhaseControl> makeControl(const Scene& scene, const ControlSpec& c, const std::string& path) {
-  const ControlWindow window{c.start, c.end.value_or(std::numeric_limits<double>::infinity()), c.ramp};
+  const ControlWindow window{c.start, c.end.value_or(std::numeric_limits<double>::infinity()), c.ramp,
+                             c.release.value_or(c.ramp)};
   const Index phase = c.phaseIndex;
   if (c.type == "attract")
     return std::make_unique<AttractControl>(phase, window, makeRegion(c.region, path + ".region"), c.strength,

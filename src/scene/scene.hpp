@@ -157,6 +157,7 @@ struct ControlSpec {
   double start = 0;          // s
   std::optional<double> end;  // s; unset: until the run ends
   double ramp = 0;           // s
+  std::optional<double> release;  // s; the fade out, unset: ramp
   std::vector<ControlShapeSpec> region;  // union; empty: everywhere (filter: required)
   double strength = 0;       // k1 (attract), k2 (control_particles, filter), k4 (pattern)
   // attract:

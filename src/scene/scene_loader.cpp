@@ -157,8 +157,8 @@ void validateControls(Scene& s) {
     check(phase != s.phases.end(), p + ".phase", "unknown phase \"" + ctl.phase + "\"; valid: " + names);
     ctl.phaseIndex = Index(phase - s.phases.begin());
     check(!ctl.end || *ctl.end > ctl.start, p + ".end", "must be after `start` (" + schema::dump(Json(ctl.start)) + " s)");
-    check(!ctl.end || 2 * ctl.ramp <= *ctl.end - ctl.start, p + ".ramp",
-          "the fades in and out (2 x ramp) must fit between `start` and `end`");
+    check(!ctl.end || ctl.ramp + ctl.release.value_or(ctl.ramp) <= *ctl.end - ctl.start,
+          p + (ctl.release ? ".release" : ".ramp"), "the fades in and out (ramp + release) must fit between `start` and `end`");
     for (std::size_t r = 0; r < ctl.region.size(); ++r) {
       const ControlShapeSpec& shape = ctl.region[r];
       if (shape.type != "box") continue;  // shapes: as they are built

@@ -333,7 +333,9 @@ Object<Scene> buildSceneSchema() {
         .number("start", &ControlSpec::start, {.unit = "s", .doc = "When it starts acting.", .min = 0})
         .number("end", &ControlSpec::end, {.unit = "s", .doc = "When it stops (unset: never).", .min = 0})
         .number("ramp", &ControlSpec::ramp,
-                {.unit = "s", .doc = "Fades in over this long after `start` and out before `end` (smoothstep).", .min = 0});
+                {.unit = "s", .doc = "Fades in over this long after `start` and out before `end` (smoothstep).", .min = 0})
+        .number("release", &ControlSpec::release,
+                {.unit = "s", .doc = "Fades out over this long before `end` instead (unset: `ramp`).", .min = 0});
     if (type != "prescribed_velocity" && type != "control_particles")
       o.taggedList("region", &ControlSpec::region, &ControlShapeSpec::type, controlShapes(false),
                    {.doc = type == "filter" ? "The filter: the union of these shapes (at least one)."
