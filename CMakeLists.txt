@@ -187,3 +187,5 @@ include(cmake/experiments.cmake)
 # headers and the program.
 include(cmake/package.cmake)
 include(cmake/python.cmake)
+# Blender and ParaView reading the frames through scripts/.
+include(cmake/viewers.cmake)

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs what mixsph needs to build and test, from Debian's packages (Debian 12).
-# Safe to run again: apt-get skips what is already installed.
+# Safe to run again: apt-get skips what is already installed. With --viewers, also Blender and
+# ParaView (with xvfb to run it off-screen), for the tests of scripts/blender_import.py and
+# scripts/paraview_view.py.
 set -euo pipefail
 
 packages=(
@@ -18,6 +20,11 @@ packages=(
   pybind11-dev python3-dev      # the Python module (python/)
   python3-numpy python3-pytest  # ... its arrays, and its tests (tests/python)
 )
+
+# --viewers: also the tools of the field that tests/test_viewers.sh runs the scripts in.
+if [ "${1:-}" = "--viewers" ]; then
+  packages+=(blender paraview python3-paraview xvfb xauth)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

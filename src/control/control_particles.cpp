@@ -102,6 +102,28 @@ void ControlParticles::place(const ExecutionPolicy& policy, double t, const Unif
     weight_[j] = Real(w[target_[j]]);
     reach_.grow(Vec3d(to[j]));
   }
+  cellsStale_ = true;
+}
+
+void ControlParticles::findCells(const UniformGrid& grid, Real h) {
+  // The cells holding control particles, in increasing order.
+  controlCells_.clear();
+  const auto cellOf = sort_.cellStart();
+  for (Index j = 0; j < sorted_.size();) {
+    const Index c = grid.cellIndex(sorted_.view()[j]);
+    controlCells_.push_back(c);
+    j = cellOf[c + 1];
+  }
+  // The cells of the fluid particles that may be within h of one: those meeting the box.
+  reachCells_.clear();
+  if (sorted_.size() > 0) {
+    const Aabb reach = reach_.expanded(h);
+    const auto lo = grid.cellCoords(Vec3(reach.lo)), hi = grid.cellCoords(Vec3(reach.hi));
+    for (int z = lo[2]; z <= hi[2]; ++z)
+      for (int y = lo[1]; y <= hi[1]; ++y)
+        for (int x = lo[0]; x <= hi[0]; ++x) reachCells_.push_back(grid.cellIndex(x, y, z));
+  }
+  cellsStale_ = false;
 }
 
 void ControlParticles::add(const ExecutionPolicy& policy, const ControlState& s, Index phase, Real weight,
@@ -112,6 +134,7 @@ void ControlParticles::add(const ExecutionPolicy& policy, const ControlState& s,
   place(policy, s.time, grid);
   const Index m = sorted_.size();
   if (m == 0) return;
+  if (cellsStale_) findCells(grid, h);
   const Index K = s.phases;
   const auto cx = sorted_.view();
   const auto cellOf = sort_.cellStart();
@@ -121,9 +144,9 @@ void ControlParticles::add(const ExecutionPolicy& policy, const ControlState& s,
   // a control cell at a time: its neighbourhood's fluid gathered once (near the cell's control
   // particles), then each of them sums over it in kLanes partial sums. W is 0 beyond h, so
   // every candidate is summed without a test.
-  forEachSegment(policy, cellOf, [&](Index c) {
+  forEachParticle(policy, Index(controlCells_.size()), [&](Index q) {
+    const Index c = controlCells_[q];
     const Index j0 = cellOf[c], j1 = cellOf[c + 1];
-    if (j0 == j1) return;
     CandidateBuffer& buf = buffers_[std::size_t(teamThread())];
     const Bounds near = boundsOf(cx, j0, j1);
     const bool buffered = gatherNear(grid, c, s.x, s.cellStart.data(), near, h, buf);
@@ -164,7 +187,8 @@ void ControlParticles::add(const ExecutionPolicy& policy, const ControlState& s,
     const Real inside = Real(int(r2 < h2) & int(r2 > tiny));
     return inside * coef[j] * cosQuarter(quarterPiOverH * r) / r;
   };
-  forEachSegment(policy, s.cellStart, [&](Index c) {
+  forEachParticle(policy, Index(reachCells_.size()), [&](Index q) {
+    const Index c = reachCells_[q];
     const Index i0 = s.cellStart[c], i1 = s.cellStart[c + 1];
     Index first = i0;
     while (first < i1 && !controlled(first)) ++first;
@@ -203,7 +227,8 @@ void ControlParticles::add(const ExecutionPolicy& policy, const ControlState& s,
 std::size_t ControlParticles::allocatedBytes() const {
   std::size_t bytes = sort_.allocatedBytes() + buffers_.capacity() * sizeof(CandidateBuffer);
   bytes += (weight_.capacity() + density_.capacity() + coef_.capacity()) * sizeof(Real);
-  bytes += (posedTarget_.capacity() + target_.capacity()) * sizeof(Index);
+  bytes += (posedTarget_.capacity() + target_.capacity() + controlCells_.capacity() + reachCells_.capacity()) *
+           sizeof(Index);
   bytes += std::size_t(posed_.size() + sorted_.size()) * 3 * sizeof(Real);
   for (const ControlTarget& t : targets_) bytes += t.points.capacity() * sizeof(Vec3d);
   return bytes;

@@ -56,6 +56,9 @@ class ControlParticles {
 
  private:
   void place(const ExecutionPolicy& policy, double t, const UniformGrid& grid);
+  // The cells the passes visit, after each place(): those of the control particles and of the
+  // fluid within h of their box.
+  void findCells(const UniformGrid& grid, Real h);
 
   std::vector<ControlTarget> targets_;
   RigidMotion motion_;
@@ -70,7 +73,9 @@ class ControlParticles {
   std::vector<Real> coef_;                 // weight k2 / (rho_j + k3) of each control particle
   std::vector<CandidateBuffer> buffers_;   // one per thread
   CellSort sort_;
-  Aabb reach_;  // the control particles' box grown by h
+  Aabb reach_;  // the control particles' box
+  std::vector<Index> controlCells_, reachCells_;
+  bool cellsStale_ = true;
 };
 
 }  // namespace mixsph
