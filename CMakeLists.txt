@@ -180,6 +180,7 @@ endif()
 # formats, the preview renderer, plots and the experiments.
 include(cmake/output_formats.cmake)
 include(cmake/render.cmake)
+include(cmake/surface.cmake)
 include(cmake/plot.cmake)
 include(cmake/experiments.cmake)
 

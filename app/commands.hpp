@@ -53,5 +53,6 @@ Command addSceneReferenceCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
 Command addPlotCommand(CLI::App& app);
 Command addExperimentCommand(CLI::App& app);
+Command addSurfaceCommand(CLI::App& app);
 
 }  // namespace mixsph

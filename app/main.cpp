@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
       addCheckCommand(app),
       addSceneReferenceCommand(app),
       addRenderCommand(app),
+      addSurfaceCommand(app),
       addPlotCommand(app),
       addExperimentCommand(app),
   };

@@ -27,6 +27,8 @@ struct RenderArgs {
   std::uint64_t every = 1;
   std::string video;
   int threads = 0;
+  std::vector<std::string> surfaces;
+  bool surfaceOption = false;  // --surface given (without names: every phase)
 };
 
 // The full path of `program` in a folder of PATH; empty when it is in none.
@@ -85,12 +87,17 @@ int renderCommand(const RenderArgs& args) {
   parseImageSize(args.size, settings, "--size");
   if (!args.camera.empty()) settings.camera = parseCamera(args.camera, "--camera");
   settings.policy = ExecutionPolicy{args.threads};
-  const std::vector<FrameFile> frames = listFrames(args.dir);
-  const RunRenderer renderer(args.dir, settings);
+  const std::vector<FrameFile> all = listFrames(args.dir);
+  std::vector<FrameFile> frames;
+  for (std::size_t f = 0; f < all.size(); f += args.every) frames.push_back(all[f]);
+  SurfaceChoice surfaces{args.surfaceOption, {}};
+  for (const std::string& name : args.surfaces)  // `--surface` alone gives one empty name
+    if (!name.empty()) surfaces.phases.push_back(name);
+  const RunRenderer renderer(args.dir, settings, surfaces, frames);
 
   std::vector<std::string> images;
   const Stopwatch watch;
-  for (std::size_t f = 0; f < frames.size(); f += args.every) images.push_back(renderer.renderToPng(frames[f]));
+  for (const FrameFile& frame : frames) images.push_back(renderer.renderToPng(frame));
   std::fprintf(stderr, "mixsph: %zu frames rendered to %s in %.2f s (%.1f ms per frame, %dx%d)\n", images.size(),
                (fs::path(args.dir) / "images").c_str(), watch.seconds(), watch.milliseconds() / images.size(),
                settings.width, settings.height);
@@ -122,7 +129,15 @@ Command addRenderCommand(CLI::App& app) {
   cmd->add_option("--every", args->every, "Render every N-th frame")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--video", args->video, "Also assemble the images into this video (e.g. run.mp4) with ffmpeg");
   cmd->add_option("--threads", args->threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
-  return {cmd, [args] { return renderCommand(*args); }};
+  auto* surface = cmd->add_option("--surface", args->surfaces,
+                                  "Draw these phases (comma-separated; none named: every phase) as their surfaces from "
+                                  "DIR/surfaces (`mixsph surface`), the particles as the other phases")
+                      ->delimiter(',')
+                      ->expected(0, -1);
+  return {cmd, [args, surface] {
+            args->surfaceOption = surface->count() > 0;
+            return renderCommand(*args);
+          }};
 }
 
 }  // namespace mixsph

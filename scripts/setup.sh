@@ -19,6 +19,7 @@ packages=(
   libtinyobjloader-dev          # OBJ meshes (src/geometry)
   pybind11-dev python3-dev      # the Python module (python/)
   python3-numpy python3-pytest  # ... its arrays, and its tests (tests/python)
+  libopenvdb-dev libboost-dev libboost-iostreams-dev  # mixsph surface (OpenVDB and what its CMake module asks for)
 )
 
 # --viewers: also the tools of the field that tests/test_viewers.sh runs the scripts in.

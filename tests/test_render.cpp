@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -141,6 +142,57 @@ TEST(Render, ImageDoesNotDependOnTheThreadCount) {
   const Image two = renderFrame(frame, scene, settings);
   EXPECT_TRUE(one.bytes() == two.bytes());
   EXPECT_NE(centre(one), background(settings));
+}
+
+namespace {
+
+// A closed axis-aligned box as a surface, wound outward.
+SurfaceLayer boxSurface(const Vec3d& lo, const Vec3d& hi, const Vec3d& color) {
+  SurfaceLayer layer{{}, color};
+  for (int c = 0; c < 8; ++c)
+    layer.mesh.vertices.push_back({c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z});
+  const std::array<std::array<Index, 4>, 6> faces{{{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
+                                                   {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}}};
+  for (const auto& f : faces) {
+    layer.mesh.triangles.push_back({f[0], f[1], f[2]});
+    layer.mesh.triangles.push_back({f[0], f[2], f[3]});
+  }
+  return layer;
+}
+
+}  // namespace
+
+TEST(RenderSurface, ASurfaceIsDrawnInItsColourAndDepthTestedWithTheParticles) {
+  const RenderScene scene = cubeScene({kRed, kGreen}, 0.05);
+  const RenderSettings settings = smallImage();
+  const std::vector<SurfaceLayer> box{boxSurface({0.4, 0.4, 0.4}, {0.6, 0.6, 0.6}, kGreen)};
+  const FrameData none = particles(2, {}, {});
+  const Image alone = renderFrame(none, scene, settings, 0, box);
+  const Pixel c = centre(alone);
+  EXPECT_GT(c[1], 60);
+  EXPECT_GT(c[1], c[0] + 40);  // green, lit
+  EXPECT_EQ(c[0], c[2]);
+  EXPECT_EQ(alone.at(0, 0), background(settings));
+  // Every pixel inside the box's outline is covered: no gaps along the triangles' edges.
+  const Camera camera = cameraFor(scene, settings);
+  const CameraView view(camera, settings.width, settings.height);
+  const Vec3d mid = view.toCamera({0.5, 0.5, 0.5});
+  const int cx = int(view.pixelX(mid)), cy = int(view.pixelY(mid));
+  for (int dy = -4; dy <= 4; ++dy)
+    for (int dx = -4; dx <= 4; ++dx) EXPECT_NE(alone.at(cx + dx, cy + dy), background(settings)) << dx << "," << dy;
+  // A red particle in front of the box shows; one inside it is hidden.
+  const Vec3f front = towardsEye(scene, settings, 0.3);
+  const Pixel inFront = centre(renderFrame(particles(2, {front}, {1, 0}), scene, settings, 0, box));
+  EXPECT_GT(inFront[0], inFront[1] + 80);
+  const Image inside = renderFrame(particles(2, {{0.5f, 0.5f, 0.5f}}, {1, 0}), scene, settings, 0, box);
+  EXPECT_EQ(centre(inside), c);
+  // The same with two threads.
+  RenderSettings two = settings;
+  two.policy.threads = 2;
+  const Image once = renderFrame(particles(2, {front}, {1, 0}), scene, settings, 0, box);
+  const Image twice = renderFrame(particles(2, {front}, {1, 0}), scene, two, 0, box);
+  for (int y = 0; y < settings.height; ++y)
+    for (int x = 0; x < settings.width; ++x) ASSERT_EQ(twice.at(x, y), once.at(x, y)) << x << "," << y;
 }
 
 TEST(Render, DefaultCameraSeesEveryCornerOfTheDomainFromAbove) {

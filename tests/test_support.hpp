@@ -139,6 +139,14 @@ inline std::string testPath(const std::string& name) {
   return (dir / name).string();
 }
 
+// The bytes of a file; empty when it cannot be read.
+inline std::string fileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 struct Outcome {
   int status;          // exit status, -1 if it did not exit
   std::string output;  // stdout and stderr
@@ -149,10 +157,7 @@ struct Outcome {
 inline Outcome runProgram(const std::string& args, const std::string& prefix = "") {
   const std::string log = testPath("program.log");
   const int raw = std::system((prefix + " " + binary() + " " + args + " > '" + log + "' 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream s;
-  s << in.rdbuf();
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, s.str()};
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, fileBytes(log)};
 }
 
 }  // namespace mixsph::test

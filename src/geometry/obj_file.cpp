@@ -11,7 +11,7 @@
 
 namespace mixsph {
 
-MeshData readObjFile(const std::string& path) {
+MeshData readObjFile(const std::string& path, EmptyMesh empty) {
   // tinyobjloader says little about a file it cannot open; these say what is wrong.
   if (!std::filesystem::exists(path)) throw InputError(path, "the mesh file does not exist");
   if (std::filesystem::is_directory(path)) throw InputError(path, "is a directory, not a mesh file");
@@ -55,7 +55,7 @@ MeshData readObjFile(const std::string& path) {
       mesh.triangles.push_back(t);
     }
   }
-  if (mesh.triangles.empty()) throw InputError(path, "holds no triangle (is it an OBJ file?)");
+  if (mesh.triangles.empty() && empty == EmptyMesh::Refuse) throw InputError(path, "holds no triangle (is it an OBJ file?)");
   return mesh;
 }
 

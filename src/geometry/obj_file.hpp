@@ -9,8 +9,10 @@
 
 namespace mixsph {
 
+enum class EmptyMesh { Refuse, Allow };
+
 // Throws InputError naming `path` if the file is missing, unreadable, not an OBJ, or holds no
-// triangle.
-MeshData readObjFile(const std::string& path);
+// triangle (unless `empty` is Allow: the surface of a phase absent from a frame).
+MeshData readObjFile(const std::string& path, EmptyMesh empty = EmptyMesh::Refuse);
 
 }  // namespace mixsph

@@ -82,6 +82,11 @@ std::string frameFileName(std::uint64_t frame, const std::string& extension) {
   return name;
 }
 
+std::string surfaceFileName(std::uint64_t frame, const std::string& phase, const std::string& extension) {
+  const std::string name = frameFileName(frame, extension);
+  return name.substr(0, name.size() - extension.size() - 1) + "_" + phase + "." + extension;
+}
+
 std::string RunOutput::framePath(std::uint64_t frame, const std::string& extension) const {
   return (fs::path(dir_) / "frames" / frameFileName(frame, extension)).string();
 }

@@ -19,6 +19,8 @@ namespace mixsph {
 
 // frame_NNNNN.EXT, the name of frame `frame` in a run's frames/ folder.
 std::string frameFileName(std::uint64_t frame, const std::string& extension);
+// frame_NNNNN_PHASE.EXT, the surface of a phase in frame `frame` in a run's surfaces/ folder.
+std::string surfaceFileName(std::uint64_t frame, const std::string& phase, const std::string& extension);
 
 class RunOutput {
  public:

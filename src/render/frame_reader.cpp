@@ -49,7 +49,10 @@ std::vector<Vec3T<float>> shellOf(const Scene& scene, const WallSpec& wall) {
 RenderScene renderSceneOf(const Scene& scene, const std::string& where) {
   RenderScene r;
   r.particleRadius = 0.5 * scene.solver.spacing;
-  for (const Phase& p : scene.phases) r.phaseColors.push_back(p.color);
+  for (const Phase& p : scene.phases) {
+    r.phaseNames.push_back(p.name);
+    r.phaseColors.push_back(p.color);
+  }
   r.domain = scene.domain;
   for (std::size_t w = 0; w < scene.walls.size(); ++w) {
     const WallSpec& wall = scene.walls[w];

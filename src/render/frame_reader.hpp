@@ -39,6 +39,7 @@ struct ShapedWall {
 // What the renderer needs of a scene.
 struct RenderScene {
   double particleRadius = 0.005;   // m: half the particle spacing
+  std::vector<std::string> phaseNames;
   std::vector<Vec3d> phaseColors;  // display colour of each phase, RGB in [0, 1]
   Box domain{{0, 0, 0}, {1, 1, 1}};
   std::vector<BoxWall> boxWalls;

@@ -14,6 +14,7 @@ using Vec3f = Vec3T<float>;
 
 constexpr int kTile = 32;
 constexpr Index kNone = ~Index(0);
+constexpr Index kFacet = Index(1) << 31;  // marks a pixel's owner as a surface triangle
 // Lighting, in camera space (x right, y up, z into the image): a light above-left of the
 // viewer, so the side of a sphere facing the camera is lit and its upper left brightest.
 constexpr float kAmbient = 0.35f, kDiffuse = 0.65f, kSpecular = 0.25f, kShininess = 40.0f;
@@ -31,6 +32,14 @@ struct Splat {
   Vec3f c;                             // centre in camera space
   Vec3f color;                         // blended phase colour (fluid particles)
   int x0 = 1, y0 = 1, x1 = 0, y1 = 0;  // inclusive pixel range it may cover; empty off screen
+};
+
+// A surface triangle as the tiles see it, in camera space: corner a, edges e1 = b - a and
+// e2 = c - a, the normals at its corners and its colour.
+struct Facet {
+  Vec3f a, e1, e2;
+  Vec3f na, nb, nc;
+  Vec3f color;
 };
 
 // A wall edge on the image: pixel end points and their camera-space depths.
@@ -163,9 +172,41 @@ struct TileInputs {
   const std::vector<Splat>& glass;  // shaped walls' boundary particles
   const TileBins& glassBins;
   const std::vector<Segment>& segments;
+  const std::vector<Facet>& facets;     // surface triangles
+  const std::vector<Splat>& facetBoxes;  // the pixels each may cover
+  const TileBins& facetBins;
   float radius, glassRadius;
   int tilesX;
 };
+
+// Ray w (from the eye) against facet t, Moller-Trumbore: the depth (w's parameter) and the
+// barycentric coordinates (b1, b2) of the hit, or false. A hair's tolerance on the edges,
+// so that no pixel falls between two triangles that share one.
+bool hitFacet(const Facet& t, const Vec3f& w, float& z, float& b1, float& b2) {
+  constexpr float kEdge = 1e-5f;
+  const Vec3f p = cross(w, t.e2);
+  const float det = dot(t.e1, p);
+  if (det == 0.0f) return false;
+  const float inv = 1.0f / det;
+  const Vec3f s = -t.a;
+  b1 = dot(s, p) * inv;
+  if (b1 < -kEdge || b1 > 1 + kEdge) return false;
+  const Vec3f q = cross(s, t.e1);
+  b2 = dot(w, q) * inv;
+  if (b2 < -kEdge || b1 + b2 > 1 + kEdge) return false;
+  z = dot(t.e2, q) * inv;
+  return z > 0;
+}
+
+// Blinn-Phong with the light of lightDirection(), n the unit normal facing the eye.
+Vec3f shade(const Vec3f& color, const Vec3f& n, const Vec3f& w) {
+  const Vec3f light = lightDirection();
+  const Vec3f toEye = -w / norm(w);
+  const Vec3f half = (light + toEye) / norm(light + toEye);
+  const float diffuse = std::max(0.0f, dot(n, light));
+  const float specular = std::pow(std::max(0.0f, dot(n, half)), kShininess);
+  return color * (kAmbient + kDiffuse * diffuse) + Vec3f(1, 1, 1) * (kSpecular * specular);
+}
 
 void renderTile(int tile, const TileInputs& in, Image& image) {
   const int W = in.settings.width, H = in.settings.height;
@@ -206,24 +247,42 @@ void renderTile(int tile, const TileInputs& in, Image& image) {
         }
       }
   }
+  // Surface triangles in front of the spheres take the pixel, with where on the triangle.
+  float bary1[kTile * kTile], bary2[kTile * kTile];
+  for (Index e = in.facetBins.start[tile]; e < in.facetBins.start[tile + 1]; ++e) {
+    const Index f = in.facetBins.entries[e];
+    const Splat& box = in.facetBoxes[f];
+    const int x0 = std::max(box.x0, px0) - px0, x1 = std::min(box.x1, px0 + tw - 1) - px0;
+    const int y0 = std::max(box.y0, py0) - py0, y1 = std::min(box.y1, py0 + th - 1) - py0;
+    for (int j = y0; j <= y1; ++j)
+      for (int i = x0; i <= x1; ++i) {
+        float z, b1, b2;
+        const int k = j * kTile + i;
+        if (!hitFacet(in.facets[f], {u[i], v[j], 1.0f}, z, b1, b2) || !(z < depth[k])) continue;
+        depth[k] = z;
+        owner[k] = f | kFacet;
+        bary1[k] = b1;
+        bary2[k] = b2;
+      }
+  }
 
   Vec3f color[kTile * kTile];
-  const Vec3f light = lightDirection(), background(in.settings.background);
+  const Vec3f background(in.settings.background);
   for (int j = 0; j < th; ++j)
     for (int i = 0; i < tw; ++i) {
       const int k = j * kTile + i;
+      const Vec3f w{u[i], v[j], 1.0f};
       if (owner[k] == kNone) {
         color[k] = background;
-        continue;
+      } else if (owner[k] & kFacet) {
+        const Facet& t = in.facets[owner[k] & ~kFacet];
+        Vec3f n = t.na * (1 - bary1[k] - bary2[k]) + t.nb * bary1[k] + t.nc * bary2[k];
+        n = n / std::max(norm(n), 1e-20f);
+        color[k] = shade(t.color, dot(n, w) > 0 ? -n : n, w);
+      } else {
+        const Splat& s = in.splats[owner[k]];
+        color[k] = shade(s.color, (w * depth[k] - s.c) / in.radius, w);
       }
-      const Splat& s = in.splats[owner[k]];
-      const Vec3f w{u[i], v[j], 1.0f};
-      const Vec3f n = (w * depth[k] - s.c) / in.radius;
-      const Vec3f toEye = -w / norm(w);
-      const Vec3f half = (light + toEye) / norm(light + toEye);
-      const float diffuse = std::max(0.0f, dot(n, light));
-      const float specular = std::pow(std::max(0.0f, dot(n, half)), kShininess);
-      color[k] = s.color * (kAmbient + kDiffuse * diffuse) + Vec3f(1, 1, 1) * (kSpecular * specular);
     }
 
   // Glass: each boundary particle in front of the fluid adds optical depth, a smooth bump of
@@ -286,13 +345,49 @@ void renderTile(int tile, const TileInputs& in, Image& image) {
     for (int i = 0; i < tw; ++i) image.set(px0 + i, py0 + j, Vec3d(color[j * kTile + i]));
 }
 
+// Appends the triangles of `layer` in front of the eye to facets, with the pixels each may
+// cover (a triangle that reaches behind the near plane is left out: the preview's cameras look
+// at the domain from outside).
+void projectSurface(const SurfaceLayer& layer, const CameraView& view, double zNear, int W, int H,
+                    const ExecutionPolicy& policy, std::vector<Facet>& facets, std::vector<Splat>& boxes) {
+  const MeshData& mesh = layer.mesh;
+  const Index nv = Index(mesh.vertices.size()), nt = Index(mesh.triangles.size());
+  std::vector<Vec3d> cv(nv);
+  forEachParticle(policy, nv, [&](Index v) { cv[v] = view.toCamera(mesh.vertices[v]); });
+  // Vertex normals: the triangles' area-weighted normals summed in triangle order. Camera space
+  // is left-handed, so these point inward for outward-wound triangles; shading turns each to
+  // face the eye.
+  std::vector<Vec3d> normal(nv);
+  for (const auto& t : mesh.triangles) {
+    const Vec3d n = cross(cv[t[1]] - cv[t[0]], cv[t[2]] - cv[t[0]]);
+    for (Index v : t) normal[v] += n;
+  }
+  const std::size_t first = facets.size();
+  facets.resize(first + nt);
+  boxes.resize(first + nt);
+  const Vec3f color(layer.color);
+  forEachParticle(policy, nt, [&](Index f) {
+    const auto& t = mesh.triangles[f];
+    const Vec3d &a = cv[t[0]], &b = cv[t[1]], &c = cv[t[2]];
+    Splat& box = boxes[first + f];
+    if (!(a.z > zNear && b.z > zNear && c.z > zNear)) return;  // box stays empty
+    auto unit = [](const Vec3d& n) { return Vec3f(n / std::max(norm(n), 1e-300)); };
+    facets[first + f] = {Vec3f(a), Vec3f(b - a), Vec3f(c - a), unit(normal[t[0]]), unit(normal[t[1]]), unit(normal[t[2]]), color};
+    pixelRange(std::min({view.pixelX(a), view.pixelX(b), view.pixelX(c)}),
+               std::max({view.pixelX(a), view.pixelX(b), view.pixelX(c)}), W, box.x0, box.x1);
+    pixelRange(std::min({view.pixelY(a), view.pixelY(b), view.pixelY(c)}),
+               std::max({view.pixelY(a), view.pixelY(b), view.pixelY(c)}), H, box.y0, box.y1);
+  });
+}
+
 }  // namespace
 
 Camera cameraFor(const RenderScene& scene, const RenderSettings& settings) {
   return settings.camera ? *settings.camera : defaultCamera(scene.domain, double(settings.width) / settings.height);
 }
 
-Image renderFrame(const FrameData& frame, const RenderScene& scene, const RenderSettings& settings, double time) {
+Image renderFrame(const FrameData& frame, const RenderScene& scene, const RenderSettings& settings, double time,
+                  std::span<const SurfaceLayer> surfaces) {
   if (frame.phases != scene.phaseColors.size())
     throw std::invalid_argument("renderFrame: the frame has " + std::to_string(frame.phases) +
                                 " phases, the scene colours " + std::to_string(scene.phaseColors.size()));
@@ -321,15 +416,22 @@ Image renderFrame(const FrameData& frame, const RenderScene& scene, const Render
     next += wall.x.size();
   }
 
+  // And every surface triangle.
+  std::vector<Facet> facets;
+  std::vector<Splat> facetBoxes;
+  for (const SurfaceLayer& layer : surfaces) projectSurface(layer, view, zNear, W, H, settings.policy, facets, facetBoxes);
+
   // 2. Bin them to tiles.
   const int tilesX = (W + kTile - 1) / kTile, tilesY = (H + kTile - 1) / kTile;
   const TileBins bins = binToTiles(splats, tilesX, tilesY, settings.policy);
   const TileBins glassBins = binToTiles(glass, tilesX, tilesY, settings.policy);
+  const TileBins facetBins = binToTiles(facetBoxes, tilesX, tilesY, settings.policy);
 
   // 3. Each tile gathers its particles and the wall edges, and writes only its own pixels.
   Image image(W, H);
   const std::vector<Segment> segments = wallSegments(scene, view, zNear, time);
-  const TileInputs in{settings, view, splats, bins, glass, glassBins, segments, float(r), float(glassRadius), tilesX};
+  const TileInputs in{settings, view,       splats,   bins,      glass,         glassBins,
+                      segments, facets,     facetBoxes, facetBins, float(r),    float(glassRadius), tilesX};
   forEachBlockDynamic(
       settings.policy, Index(tilesX) * tilesY,
       [&](Index begin, Index end, Index) {

@@ -23,12 +23,23 @@ namespace mixsph {
 // that is missing or invalid.
 Image renderRunFrame(const std::string& runDir, std::uint64_t frame, const RenderSettings& settings);
 
+// Phases drawn as their surfaces, runDir/surfaces/frame_NNNNN_PHASE.obj (`mixsph surface`), in
+// their colours; the particles are then drawn as the other phases: those holding at least half
+// of them, coloured by their blend.
+struct SurfaceChoice {
+  bool enabled = false;
+  std::vector<std::string> phases;  // by name; empty: every phase
+};
+
 // Renders frames of one run folder to runDir/images/frame_NNNNN.png, reading the scene once.
 class RunRenderer {
  public:
-  // Reads runDir/scene.json (InputError naming it when missing or invalid), creates
-  // runDir/images and removes the frame images of an earlier render there.
-  RunRenderer(const std::string& runDir, RenderSettings settings);
+  // Reads runDir/scene.json (InputError naming it when missing or invalid), checks the
+  // surfaces' phases (InputError naming --surface) and that each of `frames` has its surface
+  // files (InputError naming the first missing), then creates runDir/images and removes the
+  // frame images of an earlier render there.
+  RunRenderer(const std::string& runDir, RenderSettings settings, const SurfaceChoice& surfaces = {},
+              const std::vector<FrameFile>& frames = {});
 
   // Reads, renders and writes one frame; returns the image's path.
   std::string renderToPng(const FrameFile& frame) const;
@@ -37,9 +48,12 @@ class RunRenderer {
   const RenderScene& scene() const { return scene_; }
 
  private:
-  std::string imageDir_;
+  std::string runDir_, imageDir_;
   RenderScene scene_;
   RenderSettings settings_;
+  std::vector<Index> surfaces_;  // the phases drawn as surfaces
+
+  std::string surfacePath(std::uint64_t frame, Index phase) const;
 };
 
 }  // namespace mixsph
