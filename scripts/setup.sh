@@ -15,21 +15,28 @@ packages=(
   gnuplot-nox                   # mixsph plot, experiments
   libpng-dev                    # mixsph render
   zlib1g-dev                    # checkpoints (CRC-32)
-  python3-vtk9                  # tests read .vtu frames back with VTK's reader
   libtinyobjloader-dev          # OBJ meshes (src/geometry)
   pybind11-dev python3-dev      # the Python module (python/)
   python3-numpy python3-pytest  # ... its arrays, and its tests (tests/python)
   libopenvdb-dev libboost-dev libboost-iostreams-dev  # mixsph surface (OpenVDB and what its CMake module asks for)
 )
 
+installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
+
 # --viewers: also the tools of the field that tests/test_viewers.sh runs the scripts in.
+# The tests read .vtu frames back with VTK's Python modules: python3-vtk9, or ParaView's
+# python3-paraview, which carries them too and cannot be installed beside python3-vtk9.
 if [ "${1:-}" = "--viewers" ]; then
   packages+=(blender paraview python3-paraview xvfb xauth)
+elif installed python3-paraview; then
+  packages+=(python3-paraview)
+else
+  packages+=(python3-vtk9)
 fi
 
 missing=()
 for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  installed "$p" || missing+=("$p")
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all packages present"
