@@ -1,6 +1,7 @@
 #include "render/rasterizer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -217,6 +218,12 @@ void renderTile(int tile, const TileInputs& in, Image& image) {
   for (int i = 0; i < tw; ++i) u[i] = float(in.view.rayThrough(px0 + i + 0.5, 0).x);
   for (int j = 0; j < th; ++j) v[j] = float(in.view.rayThrough(0, py0 + j + 0.5).y);
 
+  // The pixels of a splat's range in this tile, in tile coordinates (x0, x1, y0, y1, inclusive).
+  const auto tilePixels = [&](const Splat& b) {
+    return std::array<int, 4>{std::max(b.x0, px0) - px0, std::min(b.x1, px0 + tw - 1) - px0,
+                              std::max(b.y0, py0) - py0, std::min(b.y1, py0 + th - 1) - py0};
+  };
+
   float depth[kTile * kTile];
   Index owner[kTile * kTile];
   std::fill(depth, depth + kTile * kTile, std::numeric_limits<float>::infinity());
@@ -228,8 +235,7 @@ void renderTile(int tile, const TileInputs& in, Image& image) {
   for (Index e = in.bins.start[tile]; e < in.bins.start[tile + 1]; ++e) {
     const Index p = in.bins.entries[e];
     const Splat& s = in.splats[p];
-    const int x0 = std::max(s.x0, px0) - px0, x1 = std::min(s.x1, px0 + tw - 1) - px0;
-    const int y0 = std::max(s.y0, py0) - py0, y1 = std::min(s.y1, py0 + th - 1) - py0;
+    const auto [x0, x1, y0, y1] = tilePixels(s);
     for (int j = y0; j <= y1; ++j)
       for (int i = x0; i <= x1; ++i) {
         // Along the ray w = (u, v, 1) the depth is the ray parameter; s0 is the point nearest
@@ -251,9 +257,7 @@ void renderTile(int tile, const TileInputs& in, Image& image) {
   float bary1[kTile * kTile], bary2[kTile * kTile];
   for (Index e = in.facetBins.start[tile]; e < in.facetBins.start[tile + 1]; ++e) {
     const Index f = in.facetBins.entries[e];
-    const Splat& box = in.facetBoxes[f];
-    const int x0 = std::max(box.x0, px0) - px0, x1 = std::min(box.x1, px0 + tw - 1) - px0;
-    const int y0 = std::max(box.y0, py0) - py0, y1 = std::min(box.y1, py0 + th - 1) - py0;
+    const auto [x0, x1, y0, y1] = tilePixels(in.facetBoxes[f]);
     for (int j = y0; j <= y1; ++j)
       for (int i = x0; i <= x1; ++i) {
         float z, b1, b2;
@@ -295,8 +299,7 @@ void renderTile(int tile, const TileInputs& in, Image& image) {
     const float g2 = in.glassRadius * in.glassRadius;
     for (Index e = in.glassBins.start[tile]; e < in.glassBins.start[tile + 1]; ++e) {
       const Splat& s = in.glass[in.glassBins.entries[e]];
-      const int x0 = std::max(s.x0, px0) - px0, x1 = std::min(s.x1, px0 + tw - 1) - px0;
-      const int y0 = std::max(s.y0, py0) - py0, y1 = std::min(s.y1, py0 + th - 1) - py0;
+      const auto [x0, x1, y0, y1] = tilePixels(s);
       for (int j = y0; j <= y1; ++j)
         for (int i = x0; i <= x1; ++i) {
           const Vec3f w{u[i], v[j], 1.0f};
