@@ -4,7 +4,7 @@
 #   blender: scripts/blender_import.py loads it and saves a .blend, which a second Blender
 #            opens and tests/viewers/blender_check.py checks against the PLY frames;
 #   paraview: scripts/paraview_view.py saves a picture and the frames' pictures (pvpython,
-#            off-screen in xvfb), checked by tests/viewers/paraview_check.py.
+#            off-screen in Xvfb), checked by tests/viewers/paraview_check.py.
 # Exit 77 (skipped, with the reason) when the tool is not installed.
 #   usage: test_viewers.sh blender|paraview MIXSPH SOURCE_DIR WORK_DIR
 set -euo pipefail
@@ -20,7 +20,7 @@ need() {
 }
 case $tool in
   blender) need blender ;;
-  paraview) need pvpython xvfb-run ;;
+  paraview) need pvpython Xvfb ;;
   *) echo "test_viewers.sh: unknown tool $tool" >&2; exit 2 ;;
 esac
 
@@ -38,13 +38,27 @@ case $tool in
       -P "$source/tests/viewers/blender_check.py" -- "$run" "$source/scripts"
     ;;
   paraview)
-    xvfb-run -a pvpython "$source/scripts/paraview_view.py" "$run" --phase light --out "$work/light.png" \
+    # One X server for the three pictures. Xvfb picks a free display itself and writes its
+    # number to -displayfd once it accepts connections, so pvpython never connects to a
+    # server that is still starting, nor to another test's (xvfb-run -a raced both under -j2).
+    display_file=$work/display
+    Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp 3> "$display_file" 2> "$work/xvfb.log" &
+    xvfb_pid=$!
+    trap 'kill "$xvfb_pid" 2> /dev/null; wait "$xvfb_pid" 2> /dev/null || true' EXIT
+    for _ in $(seq 100); do
+      [[ -s $display_file ]] && break
+      kill -0 "$xvfb_pid" 2> /dev/null || { echo "Xvfb did not start:"; cat "$work/xvfb.log"; exit 1; }
+      sleep 0.1
+    done
+    [[ -s $display_file ]] || { echo "Xvfb gave no display in 10 s"; exit 1; }
+    export DISPLAY=:$(head -n 1 "$display_file")
+    pvpython "$source/scripts/paraview_view.py" "$run" --phase light --out "$work/light.png" \
       --size 320x240
-    xvfb-run -a pvpython "$source/scripts/paraview_view.py" "$run" --phase heavy --all --out "$work/frames.png" \
+    pvpython "$source/scripts/paraview_view.py" "$run" --phase heavy --all --out "$work/frames.png" \
       --size 160x120
     pvpython "$source/tests/viewers/paraview_check.py" "$run" "$work/light.png" 320 240 "$work/frames" 160 120
     # Bad input: exit 2 naming what is wrong.
-    if out=$(xvfb-run -a pvpython "$source/scripts/paraview_view.py" "$run" --phase foam 2>&1); then
+    if out=$(pvpython "$source/scripts/paraview_view.py" "$run" --phase foam 2>&1); then
       echo "an unknown phase was accepted"; exit 1
     fi
     grep -q "light, heavy\|heavy, light" <<< "$out" || { echo "no phase list in: $out"; exit 1; }
