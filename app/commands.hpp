@@ -44,6 +44,8 @@ struct BenchArgs {
   double from = 0;  // simulated time to reach, untimed, before the warm-up
   std::vector<std::string> sets;
   bool json = false;
+  bool whole = false;             // whole runs: means over every step to the end
+  std::optional<double> endTime;  // whole runs: end here instead of time.end
 };
 int benchCommand(const BenchArgs& args);
 Command addBenchCommand(CLI::App& app);

@@ -13,7 +13,7 @@ namespace {
 
 struct ExperimentArgs {
   std::string name, out, scenes = MIXSPH_SCENES_DIR;
-  bool quick = false, quiet = false;
+  bool quick = false, quiet = false, full = false;
   std::optional<double> endTime;
   int threads = 0;
 };
@@ -22,7 +22,7 @@ int experimentCommand(const ExperimentArgs& args) {
   for (const Experiment& e : experiments()) {
     if (e.name != args.name) continue;
     ExperimentOptions options{args.out,   args.scenes, args.quick, args.endTime, ExecutionPolicy{args.threads},
-                              !args.quiet};
+                              !args.quiet, args.full};
     e.run(options);
     if (!args.quiet)
       std::fprintf(stderr, "mixsph experiment: %s done, report in %s/report.md\n", e.name.c_str(), args.out.c_str());
@@ -48,6 +48,8 @@ Command addExperimentCommand(CLI::App& app) {
   cmd->add_option("--scenes", args->scenes, "Folder of the shipped scenes")->capture_default_str();
   cmd->add_option("--threads", args->threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet,-q", args->quiet, "No progress lines");
+  cmd->add_flag("--full", args->full,
+                "table1: run every scene to its end (or --end-time) and report means over the whole runs");
   return {cmd, [args] { return experimentCommand(*args); }};
 }
 

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "scene/schema.hpp"
@@ -149,6 +150,51 @@ TEST(Cli, CheckPrintsTheResolvedScene) {
   ASSERT_EQ(r.status, 0) << r.output;
   const Json resolved = Json::parse(r.output);
   EXPECT_EQ(resolved["model"]["transport"]["max_iterations"], 2);
+}
+
+TEST(Cli, BenchWholeRunsTheSceneToItsEndAndReportsMeans) {
+  const std::string scene = writeScene("tiny.json", kTiny);
+  const Outcome r = runProgram("bench --whole " + scene + " --end-time 0.005 --threads 1 --json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Json row = Json::parse(r.output);
+  EXPECT_EQ(row["case"], "tiny");
+  EXPECT_EQ(row["status"], "completed");
+  // 0.005 s at 0.1 ms: 50 steps, every one of them in the means.
+  EXPECT_EQ(row["steps"], 50);
+  EXPECT_NEAR(row["simulated_s"].get<double>(), 0.005, 1e-12);
+  double stages = 0;
+  for (const char* stage : {"neighbors_ms", "density_ms", "momentum_ms", "transport_ms"}) {
+    EXPECT_GT(row[stage].get<double>(), 0.0) << stage;
+    stages += row[stage].get<double>();
+  }
+  // The stages are parts of the step; the wall time holds the steps and the frames' diagnostics.
+  EXPECT_LE(stages, row["ms_per_step"].get<double>() * (1 + 1e-9));
+  EXPECT_GE(row["wall_s"].get<double>(), 50 * row["ms_per_step"].get<double>() * 1e-3 * (1 - 1e-9));
+  EXPECT_NEAR(row["wall_s_per_simulated_s"].get<double>(), row["wall_s"].get<double>() / 0.005,
+              1e-9 * row["wall_s_per_simulated_s"].get<double>());
+  EXPECT_LT(row["max_volume_rel_error"].get<double>(), 1e-5);
+
+  // --end-time belongs to whole runs.
+  const Outcome bad = runProgram("bench " + scene + " --end-time 0.005");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("--end-time"), std::string::npos) << bad.output;
+}
+
+TEST(Cli, Table1FullRunsEveryCaseToTheEndTime) {
+  const std::string out = freshDir("table1-full");
+  const Outcome r = runProgram("experiment table1 --quick --full --end-time 0.002 --threads 1 --quiet --out " + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream csv(out + "/table1_full.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_NE(header.find("wall_s_per_simulated_s"), std::string::npos) << header;
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 7);  // transport (lambda, none, old), unmixing (dynamic, equilibrium), fast mixing (still, stirred)
+  std::ifstream report(out + "/report.md");
+  const std::string text((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("over whole runs"), std::string::npos);
+  EXPECT_EQ(text.find("blew up"), std::string::npos) << text;
 }
 
 TEST(Cli, BenchPrintsOneRowWithMemoryByPart) {

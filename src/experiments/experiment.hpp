@@ -20,6 +20,7 @@ struct ExperimentOptions {
   std::optional<double> endTime;  // simulated time of the scene runs (correction, unmixing), if not the default
   ExecutionPolicy policy;         // threads
   bool verbose = true;            // progress lines on stderr
+  bool full = false;              // table1: whole runs (hours) instead of the first steps' medians
 };
 
 struct Experiment {

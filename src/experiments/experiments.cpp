@@ -349,12 +349,50 @@ void hydrostaticExperiment(const ExperimentOptions& o) {
 
 // ---- table1: the paper's Table 1 for the shipped scenes.
 
+struct Table1Case {
+  std::string label, scene;
+  std::vector<std::string> set;
+  const char* paper;
+};
+
+// table1 --full: the same cases run to their ends, means over every step.
+void table1WholeRuns(const ExperimentOptions& o, const std::vector<Table1Case>& cases) {
+  Table table;
+  table.columns = {"N",           "steps",        "simulated_s",  "wall_s",        "neighbors_ms",
+                   "density_ms",  "momentum_ms",  "transport_ms", "ms_per_step",   "sec_per_frame",
+                   "wall_s_per_simulated_s",      "corrected_per_step",            "max_volume_rel_error"};
+  std::vector<std::vector<std::string>> rows;
+  for (const Table1Case& c : cases) {
+    const std::string file = scenePath(o, c.scene);
+    say(o, "table1 --full: " + c.label);
+    const schema::Json r = benchWholeRun(loadScene(file, c.set), file, {o.endTime, o.policy});
+    std::vector<double> values;
+    std::vector<std::string> cells{c.label};
+    for (const std::string& col : table.columns) {
+      values.push_back(r[col].get<double>());
+      cells.push_back(formatNumber(values.back(), col == "N" || col == "steps" ? 7 : 3));
+    }
+    cells.push_back(c.paper);
+    cells.push_back(r["status"].get<std::string>());
+    table.add(values);
+    rows.push_back(cells);
+  }
+  table.write(path(o, "table1_full.csv"));
+  std::vector<std::string> header{"case"};
+  header.insert(header.end(), table.columns.begin(), table.columns.end());
+  header.push_back("paper ms/step (momentum, transport)");
+  header.push_back("status");
+  std::ostringstream md;
+  md << "# table1 --full: the paper's Table 1 over whole runs on this machine\n\n"
+     << "Each scene run to " << (o.endTime ? formatNumber(*o.endTime, 3) + " s" : std::string("its end"))
+     << " without output, means over all its steps, " << resolvedThreadCount(o.policy)
+     << " threads; the paper's figures are CUDA on a GTX 1080.\n\n"
+     << markdownTable(header, rows);
+  writeText(path(o, "report.md"), md.str());
+}
+
 void table1Experiment(const ExperimentOptions& o) {
-  struct Case {
-    std::string label, scene;
-    std::vector<std::string> set;
-    const char* paper;
-  };
+  using Case = Table1Case;
   const std::vector<Case> cases{{"transport", "transport", {}, "19.02 (5.50, 10.26)"},
                                 {"transport, no fix", "transport", {"model.transport.correction=none"}, "13.03"},
                                 {"transport, old fix", "transport", {"model.transport.correction=old"}, "13.10"},
@@ -362,6 +400,10 @@ void table1Experiment(const ExperimentOptions& o) {
                                 {"unmixing, old model", "unmixing", {"model.type=equilibrium"}, "19.71"},
                                 {"fast mixing", "fast_mixing", {}, "27.82 (6.71, 17.57)"},
                                 {"fast mixing, stirred", "fast_mixing_stirred", {}, ""}};
+  if (o.full) {
+    table1WholeRuns(o, cases);
+    return;
+  }
   const BenchSettings settings{o.quick ? 10 : 50, o.quick ? 2 : 10, 0, o.policy};
   Table table;
   table.columns = {"N",           "dt_ms",        "neighbors_ms", "density_ms",
@@ -415,7 +457,8 @@ const std::vector<Experiment>& experiments() {
       {"control", "the control scenes: bunny transport, shape control (red within h of the sphere), pattern "
                   "(correlation with the image), filtration (red above, green below the filter) (Fig. 6, 7, 12, 1)",
        controlExperiment},
-      {"table1", "mixsph bench over the shipped scenes, as the paper's Table 1", table1Experiment},
+      {"table1", "mixsph bench over the shipped scenes, as the paper's Table 1 (--full: whole runs)",
+       table1Experiment},
   };
   return all;
 }

@@ -77,4 +77,44 @@ schema::Json benchScene(const Scene& scene, const std::string& source, const Ben
           {"native_tuning", build::nativeTuning()}};
 }
 
+schema::Json benchWholeRun(const Scene& scene, const std::string& source, const WholeRunSettings& settings) {
+  Simulation sim(scene, source, settings.policy);
+  const MixtureSolver& solver = sim.solver();
+  const double n0 = solver.particleCount();
+  // The transport's counts are per-step means over each frame: weighted by the frame's steps.
+  double corrected = 0, clamped = 0;
+  std::uint64_t lastStep = 0;
+  const RunResult r = sim.run({.endTime = settings.endTime}, nullptr, nullptr, [&](const FrameRecord& f) {
+    const double steps = double(f.step - lastStep);
+    corrected += f.correctedParticles * steps;
+    clamped += f.clampedParticles * steps;
+    lastStep = f.step;
+  });
+  const double steps = double(std::max<std::uint64_t>(r.steps, 1));
+  const double simulated = solver.time();
+  double volumeError = 0;
+  for (double e : r.maxVolumeError) volumeError = std::max(volumeError, e);
+  return {{"case", sim.scene().name},
+          {"N", n0},
+          {"N_end", solver.particleCount()},
+          {"steps", r.steps},
+          {"simulated_s", simulated},
+          {"wall_s", r.wallSeconds},
+          {"neighbors_ms", r.meanMs.neighbors},
+          {"density_ms", r.meanMs.density},
+          {"momentum_ms", r.meanMs.momentum},
+          {"transport_ms", r.meanMs.transport},
+          {"control_ms", r.meanMs.control},
+          {"ms_per_step", r.meanMs.step},
+          {"sec_per_frame", r.frames > 1 ? r.wallSeconds / double(r.frames - 1) : r.wallSeconds},
+          {"wall_s_per_simulated_s", simulated > 0 ? r.wallSeconds / simulated : 0.0},
+          {"corrected_per_step", corrected / steps},
+          {"clamped_per_step", clamped / steps},
+          {"max_volume_rel_error", volumeError},
+          {"status", r.completed ? std::string("completed") : r.failure},
+          {"threads", resolvedThreadCount(solver.policy())},
+          {"precision", build::precision()},
+          {"native_tuning", build::nativeTuning()}};
+}
+
 }  // namespace mixsph

@@ -1,7 +1,8 @@
 #pragma once
-// Timing a scene's first steps, as the paper's Table 1 reports them: what `mixsph bench` prints
-// and the `table1` experiment collects.
+// Timing a scene, as the paper's Table 1 reports it: its first steps (medians) or its whole run
+// (means), what `mixsph bench` prints and the `table1` experiment collects.
 
+#include <optional>
 #include <string>
 
 #include "core/parallel.hpp"
@@ -24,5 +25,18 @@ struct BenchSettings {
 // an earlier, larger scene of the same process set the peak), the solver's own allocation
 // (solver_bytes_per_particle), threads, precision and native_tuning.
 schema::Json benchScene(const Scene& scene, const std::string& source, const BenchSettings& settings);
+
+struct WholeRunSettings {
+  std::optional<double> endTime;  // instead of the scene's time.end
+  ExecutionPolicy policy;
+};
+
+// Runs the scene to its end, writing nothing, and returns the means over all its steps, as the
+// paper's Table 1 reports them: case, N (at the start and the end), steps, simulated_s,
+// wall_s, the means of neighbors_ms, density_ms, momentum_ms, transport_ms, control_ms and
+// ms_per_step, sec_per_frame (the wall time over the frames), wall_s_per_simulated_s, the
+// transport's corrected_per_step and clamped_per_step (means), max_volume_rel_error (over the
+// phases and frames), status ("completed" or the blow-up), threads, precision, native_tuning.
+schema::Json benchWholeRun(const Scene& scene, const std::string& source, const WholeRunSettings& settings);
 
 }  // namespace mixsph
