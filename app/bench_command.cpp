@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <vector>
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
@@ -11,56 +12,73 @@
 
 namespace mixsph {
 
+namespace {
+
+// A column of the table `mixsph bench` prints: the row's key, its header, and its printf
+// conversion ('f' or 'g') with that precision.
+struct Column {
+  const char* key;
+  const char* header;
+  int precision;
+  char conversion = 'f';
+};
+
+const std::vector<Column> kFirstSteps{{"N", "N", 0},
+                                      {"spacing", "spacing", 4, 'g'},
+                                      {"dt_ms", "dt_ms", 3, 'g'},
+                                      {"neighbors_ms", "neighbors_ms", 2},
+                                      {"density_ms", "density_ms", 2},
+                                      {"momentum_ms", "momentum_ms", 2},
+                                      {"transport_ms", "transport_ms", 2},
+                                      {"control_ms", "control_ms", 2},
+                                      {"ms_per_step", "ms_per_step", 2},
+                                      {"sec_per_frame", "sec_per_frame", 2},
+                                      {"peak_rss_bytes_per_particle", "bytes/ptcl", 0}};
+const std::vector<Column> kWholeRuns{{"N", "N", 0},
+                                     {"steps", "steps", 0},
+                                     {"simulated_s", "sim_s", 3, 'g'},
+                                     {"wall_s", "wall_s", 1},
+                                     {"neighbors_ms", "neighbors_ms", 2},
+                                     {"density_ms", "density_ms", 2},
+                                     {"momentum_ms", "momentum_ms", 2},
+                                     {"transport_ms", "transport_ms", 2},
+                                     {"control_ms", "control_ms", 2},
+                                     {"ms_per_step", "ms_per_step", 2},
+                                     {"sec_per_frame", "sec_per_frame", 2},
+                                     {"wall_s_per_simulated_s", "wall_per_sim", 1},
+                                     {"corrected_per_step", "corrected", 0}};
+
+}  // namespace
+
 int benchCommand(const BenchArgs& args) {
   if (args.endTime && !args.whole) throw InputError("--end-time", "applies to whole runs only: add --whole");
   // Validate every scene before running any.
   std::vector<Scene> scenes;
   for (const std::string& file : args.scenes) scenes.push_back(loadScene(file, args.sets));
 
-  schema::Json rows = schema::Json::array();
-  if (args.whole) {
-    if (!args.json)
-      std::printf("%-22s %9s %8s %9s %9s %12s %10s %11s %12s %10s %11s %13s %12s %12s\n", "case", "N", "steps",
-                  "sim_s", "wall_s", "neighbors_ms", "density_ms", "momentum_ms", "transport_ms", "control_ms",
-                  "ms_per_step", "sec_per_frame", "wall_per_sim", "corrected");
-    const WholeRunSettings settings{args.endTime, ExecutionPolicy{args.threads}};
-    for (std::size_t s = 0; s < scenes.size(); ++s) {
-      const schema::Json row = benchWholeRun(scenes[s], args.scenes[s], settings);
-      if (args.json) {
-        rows.push_back(row);
-        continue;
-      }
-      std::printf("%-22s %9.0f %8.0f %9.3g %9.1f %12.2f %10.2f %11.2f %12.2f %10.2f %11.2f %13.2f %12.1f %12.0f\n",
-                  row["case"].get<std::string>().c_str(), row["N"].get<double>(), row["steps"].get<double>(),
-                  row["simulated_s"].get<double>(), row["wall_s"].get<double>(), row["neighbors_ms"].get<double>(),
-                  row["density_ms"].get<double>(), row["momentum_ms"].get<double>(),
-                  row["transport_ms"].get<double>(), row["control_ms"].get<double>(),
-                  row["ms_per_step"].get<double>(), row["sec_per_frame"].get<double>(),
-                  row["wall_s_per_simulated_s"].get<double>(), row["corrected_per_step"].get<double>());
-      if (row["status"] != "completed") std::printf("  %s\n", row["status"].get<std::string>().c_str());
-      std::fflush(stdout);
-    }
-    if (args.json) std::cout << (rows.size() == 1 ? rows[0] : rows).dump(2) << "\n";
-    return 0;
+  const BenchSettings firstSteps{args.steps, args.warmup, args.from, ExecutionPolicy{args.threads}};
+  const WholeRunSettings whole{args.endTime, ExecutionPolicy{args.threads}};
+  const std::vector<Column>& columns = args.whole ? kWholeRuns : kFirstSteps;
+  if (!args.json) {
+    std::printf("%-22s", "case");
+    for (const Column& c : columns) std::printf(" %13s", c.header);
+    std::printf("\n");
   }
-  if (!args.json)
-    std::printf("%-22s %9s %8s %7s %12s %10s %11s %12s %10s %11s %13s %10s\n", "case", "N", "spacing", "dt_ms",
-                "neighbors_ms", "density_ms", "momentum_ms", "transport_ms", "control_ms", "ms_per_step",
-                "sec_per_frame", "bytes/ptcl");
-  const BenchSettings settings{args.steps, args.warmup, args.from, ExecutionPolicy{args.threads}};
+  schema::Json rows = schema::Json::array();
   for (std::size_t s = 0; s < scenes.size(); ++s) {
-    const schema::Json row = benchScene(scenes[s], args.scenes[s], settings);
+    const schema::Json row = args.whole ? benchWholeRun(scenes[s], args.scenes[s], whole)
+                                        : benchScene(scenes[s], args.scenes[s], firstSteps);
     if (args.json) {
       rows.push_back(row);
-    } else {
-      std::printf("%-22s %9.0f %8.4g %7.3g %12.2f %10.2f %11.2f %12.2f %10.2f %11.2f %13.2f %10.0f\n",
-                  row["case"].get<std::string>().c_str(), row["N"].get<double>(), row["spacing"].get<double>(),
-                  row["dt_ms"].get<double>(), row["neighbors_ms"].get<double>(), row["density_ms"].get<double>(),
-                  row["momentum_ms"].get<double>(), row["transport_ms"].get<double>(), row["control_ms"].get<double>(),
-                  row["ms_per_step"].get<double>(),
-                  row["sec_per_frame"].get<double>(), row["peak_rss_bytes_per_particle"].get<double>());
-      std::fflush(stdout);
+      continue;
     }
+    std::printf("%-22s", row["case"].get<std::string>().c_str());
+    for (const Column& c : columns)
+      std::printf(c.conversion == 'g' ? " %13.*g" : " %13.*f", c.precision, row[c.key].get<double>());
+    std::printf("\n");
+    if (row.contains("status") && row["status"] != "completed")
+      std::printf("  %s\n", row["status"].get<std::string>().c_str());
+    std::fflush(stdout);
   }
   if (args.json) std::cout << (rows.size() == 1 ? rows[0] : rows).dump(2) << "\n";
   return 0;

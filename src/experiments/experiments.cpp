@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -355,17 +356,19 @@ struct Table1Case {
   const char* paper;
 };
 
-// table1 --full: the same cases run to their ends, means over every step.
-void table1WholeRuns(const ExperimentOptions& o, const std::vector<Table1Case>& cases) {
+// One row per case: `measure` gives the bench row, whose `columns` go to `csv` and, with the
+// paper's figure (and the run's status, if the rows have one), to report.md after `intro`.
+void writeTable1(const ExperimentOptions& o, const std::vector<Table1Case>& cases,
+                 const std::vector<std::string>& columns, const std::string& csv, const std::string& intro,
+                 const std::function<schema::Json(const Scene&, const std::string&)>& measure) {
   Table table;
-  table.columns = {"N",           "steps",        "simulated_s",  "wall_s",        "neighbors_ms",
-                   "density_ms",  "momentum_ms",  "transport_ms", "ms_per_step",   "sec_per_frame",
-                   "wall_s_per_simulated_s",      "corrected_per_step",            "max_volume_rel_error"};
+  table.columns = columns;
   std::vector<std::vector<std::string>> rows;
+  bool withStatus = false;
   for (const Table1Case& c : cases) {
     const std::string file = scenePath(o, c.scene);
-    say(o, "table1 --full: " + c.label);
-    const schema::Json r = benchWholeRun(loadScene(file, c.set), file, {o.endTime, o.policy});
+    say(o, "table1: " + c.label);
+    const schema::Json r = measure(loadScene(file, c.set), file);
     std::vector<double> values;
     std::vector<std::string> cells{c.label};
     for (const std::string& col : table.columns) {
@@ -373,66 +376,53 @@ void table1WholeRuns(const ExperimentOptions& o, const std::vector<Table1Case>& 
       cells.push_back(formatNumber(values.back(), col == "N" || col == "steps" ? 7 : 3));
     }
     cells.push_back(c.paper);
-    cells.push_back(r["status"].get<std::string>());
+    withStatus = r.contains("status");
+    if (withStatus) cells.push_back(r["status"].get<std::string>());
     table.add(values);
     rows.push_back(cells);
   }
-  table.write(path(o, "table1_full.csv"));
+  table.write(path(o, csv));
   std::vector<std::string> header{"case"};
   header.insert(header.end(), table.columns.begin(), table.columns.end());
   header.push_back("paper ms/step (momentum, transport)");
-  header.push_back("status");
-  std::ostringstream md;
-  md << "# table1 --full: the paper's Table 1 over whole runs on this machine\n\n"
-     << "Each scene run to " << (o.endTime ? formatNumber(*o.endTime, 3) + " s" : std::string("its end"))
-     << " without output, means over all its steps, " << resolvedThreadCount(o.policy)
-     << " threads; the paper's figures are CUDA on a GTX 1080.\n\n"
-     << markdownTable(header, rows);
-  writeText(path(o, "report.md"), md.str());
+  if (withStatus) header.push_back("status");
+  writeText(path(o, "report.md"), intro + markdownTable(header, rows));
 }
 
 void table1Experiment(const ExperimentOptions& o) {
-  using Case = Table1Case;
-  const std::vector<Case> cases{{"transport", "transport", {}, "19.02 (5.50, 10.26)"},
-                                {"transport, no fix", "transport", {"model.transport.correction=none"}, "13.03"},
-                                {"transport, old fix", "transport", {"model.transport.correction=old"}, "13.10"},
-                                {"unmixing", "unmixing", {}, "23.27 (6.01, 14.11)"},
-                                {"unmixing, old model", "unmixing", {"model.type=equilibrium"}, "19.71"},
-                                {"fast mixing", "fast_mixing", {}, "27.82 (6.71, 17.57)"},
-                                {"fast mixing, stirred", "fast_mixing_stirred", {}, ""}};
+  const std::vector<Table1Case> cases{
+      {"transport", "transport", {}, "19.02 (5.50, 10.26)"},
+      {"transport, no fix", "transport", {"model.transport.correction=none"}, "13.03"},
+      {"transport, old fix", "transport", {"model.transport.correction=old"}, "13.10"},
+      {"unmixing", "unmixing", {}, "23.27 (6.01, 14.11)"},
+      {"unmixing, old model", "unmixing", {"model.type=equilibrium"}, "19.71"},
+      {"fast mixing", "fast_mixing", {}, "27.82 (6.71, 17.57)"},
+      {"fast mixing, stirred", "fast_mixing_stirred", {}, ""}};
+  const std::string threads = std::to_string(resolvedThreadCount(o.policy));
   if (o.full) {
-    table1WholeRuns(o, cases);
+    // The same cases run to their ends, means over every step.
+    const WholeRunSettings settings{o.endTime, o.policy};
+    writeTable1(o, cases,
+                {"N", "steps", "simulated_s", "wall_s", "neighbors_ms", "density_ms", "momentum_ms", "transport_ms",
+                 "ms_per_step", "sec_per_frame", "wall_s_per_simulated_s", "corrected_per_step",
+                 "max_volume_rel_error"},
+                "table1_full.csv",
+                "# table1 --full: the paper's Table 1 over whole runs on this machine\n\nEach scene run to " +
+                    (o.endTime ? formatNumber(*o.endTime, 3) + " s" : std::string("its end")) +
+                    " without output, means over all its steps, " + threads +
+                    " threads; the paper's figures are CUDA on a GTX 1080.\n\n",
+                [&](const Scene& scene, const std::string& file) { return benchWholeRun(scene, file, settings); });
     return;
   }
   const BenchSettings settings{o.quick ? 10 : 50, o.quick ? 2 : 10, 0, o.policy};
-  Table table;
-  table.columns = {"N",           "dt_ms",        "neighbors_ms", "density_ms",
-                   "momentum_ms", "transport_ms", "ms_per_step",  "sec_per_frame"};
-  std::vector<std::vector<std::string>> rows;
-  for (const Case& c : cases) {
-    const std::string file = scenePath(o, c.scene);
-    say(o, "table1: " + c.label);
-    const schema::Json r = benchScene(loadScene(file, c.set), file, settings);
-    std::vector<double> values;
-    std::vector<std::string> cells{c.label};
-    for (const std::string& col : table.columns) {
-      values.push_back(r[col].get<double>());
-      cells.push_back(formatNumber(values.back(), col == "N" ? 6 : 3));
-    }
-    cells.push_back(c.paper);
-    table.add(values);
-    rows.push_back(cells);
-  }
-  table.write(path(o, "table1.csv"));
-  std::vector<std::string> header{"case"};
-  header.insert(header.end(), table.columns.begin(), table.columns.end());
-  header.push_back("paper ms/step (momentum, transport)");
-  std::ostringstream md;
-  md << "# table1: the paper's Table 1 on this machine\n\n"
-     << "`mixsph bench` medians over " << settings.steps << " steps after " << settings.warmup << " warm-up steps, "
-     << resolvedThreadCount(o.policy) << " threads; the paper's figures are CUDA on a GTX 1080.\n\n"
-     << markdownTable(header, rows);
-  writeText(path(o, "report.md"), md.str());
+  writeTable1(o, cases,
+              {"N", "dt_ms", "neighbors_ms", "density_ms", "momentum_ms", "transport_ms", "ms_per_step",
+               "sec_per_frame"},
+              "table1.csv",
+              "# table1: the paper's Table 1 on this machine\n\n`mixsph bench` medians over " +
+                  std::to_string(settings.steps) + " steps after " + std::to_string(settings.warmup) +
+                  " warm-up steps, " + threads + " threads; the paper's figures are CUDA on a GTX 1080.\n\n",
+              [&](const Scene& scene, const std::string& file) { return benchScene(scene, file, settings); });
 }
 
 }  // namespace
