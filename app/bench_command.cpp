@@ -23,30 +23,24 @@ struct Column {
   char conversion = 'f';
 };
 
-const std::vector<Column> kFirstSteps{{"N", "N", 0},
-                                      {"spacing", "spacing", 4, 'g'},
-                                      {"dt_ms", "dt_ms", 3, 'g'},
-                                      {"neighbors_ms", "neighbors_ms", 2},
-                                      {"density_ms", "density_ms", 2},
-                                      {"momentum_ms", "momentum_ms", 2},
-                                      {"transport_ms", "transport_ms", 2},
-                                      {"control_ms", "control_ms", 2},
-                                      {"ms_per_step", "ms_per_step", 2},
-                                      {"sec_per_frame", "sec_per_frame", 2},
-                                      {"peak_rss_bytes_per_particle", "bytes/ptcl", 0}};
-const std::vector<Column> kWholeRuns{{"N", "N", 0},
-                                     {"steps", "steps", 0},
-                                     {"simulated_s", "sim_s", 3, 'g'},
-                                     {"wall_s", "wall_s", 1},
-                                     {"neighbors_ms", "neighbors_ms", 2},
-                                     {"density_ms", "density_ms", 2},
-                                     {"momentum_ms", "momentum_ms", 2},
-                                     {"transport_ms", "transport_ms", 2},
-                                     {"control_ms", "control_ms", 2},
-                                     {"ms_per_step", "ms_per_step", 2},
-                                     {"sec_per_frame", "sec_per_frame", 2},
-                                     {"wall_s_per_simulated_s", "wall_per_sim", 1},
-                                     {"corrected_per_step", "corrected", 0}};
+// The step's stages and what they add up to, in both tables.
+const std::vector<Column> kStages{{"neighbors_ms", "neighbors_ms", 2}, {"density_ms", "density_ms", 2},
+                                  {"momentum_ms", "momentum_ms", 2},   {"transport_ms", "transport_ms", 2},
+                                  {"control_ms", "control_ms", 2},     {"ms_per_step", "ms_per_step", 2},
+                                  {"sec_per_frame", "sec_per_frame", 2}};
+
+std::vector<Column> withStages(std::vector<Column> before, const std::vector<Column>& after) {
+  before.insert(before.end(), kStages.begin(), kStages.end());
+  before.insert(before.end(), after.begin(), after.end());
+  return before;
+}
+
+const std::vector<Column> kFirstSteps =
+    withStages({{"N", "N", 0}, {"spacing", "spacing", 4, 'g'}, {"dt_ms", "dt_ms", 3, 'g'}},
+               {{"peak_rss_bytes_per_particle", "bytes/ptcl", 0}});
+const std::vector<Column> kWholeRuns = withStages(
+    {{"N", "N", 0}, {"steps", "steps", 0}, {"simulated_s", "sim_s", 3, 'g'}, {"wall_s", "wall_s", 1}},
+    {{"wall_s_per_simulated_s", "wall_per_sim", 1}, {"corrected_per_step", "corrected", 0}});
 
 }  // namespace
 
