@@ -280,6 +280,45 @@ TEST(NeighborList, VectorisedLoopsPadTheLastGroupWithValidIndices) {
   expectLanesMatchLists(list, s.x.size());
 }
 
+// The packed loop visits exactly the neighbours of nonzero weight, once each and in the list's
+// order, with their weights; the lanes past them have weight 0 and valid indices. Weights
+// are zero on about 0, 30, 70 and 100 % of the particles, so groups are skipped whole, packed
+// across groups and left partly full.
+TEST(NeighborList, WeightedGroupsHoldExactlyTheNeighboursOfNonzeroWeight) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(0.f, 0.2f);
+  std::vector<Vec3> x(2000);
+  for (Vec3& p : x) p = {u(rng), u(rng), u(rng)};
+  const Real h = 0.03f;
+  const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(0.2, 0.2, 0.2), h);
+  const SortedSet s = sortByCell(grid, Box{{0, 0, 0}, {0.2, 0.2, 0.2}}, x);
+  NeighborList list;
+  list.buildSorted({}, grid, h, s.x.view(), s.cellStart, s.x.view(), s.cellStart, true);
+  const Index n = list.size();
+  for (const double share : {0.0, 0.3, 0.7, 1.0}) {
+    std::vector<Real> weight(n);
+    std::bernoulli_distribution nonzero(share);
+    for (Index j = 0; j < n; ++j) weight[j] = nonzero(rng) ? Real(j % 7 + 1) * Real(0.25) : Real(0);
+    for (Index i = 0; i < n; ++i) {
+      std::vector<Index> expected, seen;
+      std::vector<Real> seenWeight;
+      for (Index j : list[i])
+        if (weight[j] != Real(0)) expected.push_back(j);
+      forEachWeightedNeighborGroup(list, i, [&](Index j) { return weight[j]; }, [&](const Index* js, const Real* ws) {
+        for (int t = 0; t < kLanes; ++t) {
+          ASSERT_LT(js[t], n);
+          if (ws[t] != Real(0)) {
+            seen.push_back(js[t]);
+            seenWeight.push_back(ws[t]);
+          }
+        }
+      });
+      ASSERT_EQ(seen, expected) << "particle " << i << ", share " << share;
+      for (std::size_t k = 0; k < seen.size(); ++k) ASSERT_EQ(seenWeight[k], weight[seen[k]]);
+    }
+  }
+}
+
 TEST(NeighborList, SortedBuildEqualsBruteForceIncludingOverfullNeighbourhoods) {
   std::mt19937 rng(9);
   std::uniform_real_distribution<float> u(0.f, 0.3f), dense(0.14f, 0.16f);

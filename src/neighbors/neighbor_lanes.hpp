@@ -10,6 +10,8 @@
 // list's base, which may be i): the kernels and regularised denominators used here are.
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <type_traits>
 
 #include "core/parallel.hpp"
@@ -58,6 +60,45 @@ inline void decodeEntries(const NeighborList::Entry* e, bool wide, Index base, I
 #endif
 }
 
+// Appends the lanes of a group whose weight is not zero to (js, ws), in order, and adds their
+// count to `packed`; mask has bit t set where w[t] is not zero, and (js, ws) have room for
+// kLanes entries whatever the count.
+#if defined(__AVX2__)
+// The lanes set in each 8-bit mask, in order, one per byte.
+inline constexpr auto kPackOrder = [] {
+  std::array<std::uint64_t, 256> order{};
+  for (unsigned mask = 0; mask < 256; ++mask) {
+    int n = 0;
+    for (unsigned t = 0; t < 8; ++t)
+      if (mask & (1u << t)) order[mask] |= std::uint64_t(t) << (8 * n++);
+  }
+  return order;
+}();
+#endif
+
+template <class R>
+inline void packLanes(const Index* group, const R* w, unsigned mask, Index* js, R* ws, int& packed) {
+#if defined(__AVX2__)
+  if constexpr (std::is_same_v<R, float>) {
+    static_assert(kLanes == 8);
+    const __m256 wv = _mm256_load_ps(w);
+    const __m256i order = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(kPackOrder[mask])));
+    const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(group));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(js), _mm256_permutevar8x32_epi32(j, order));
+    _mm256_storeu_ps(ws, _mm256_permutevar8x32_ps(wv, order));
+    packed += __builtin_popcount(mask);
+    return;
+  }
+#endif
+  int n = 0;
+  for (int t = 0; t < kLanes; ++t) {
+    js[n] = group[t];
+    ws[n] = w[t];
+    n += int((mask >> t) & 1u);
+  }
+  packed += n;
+}
+
 }  // namespace detail
 
 // fn(js, m, first) for each group of kLanes neighbours of i: js their indices, the first m
@@ -78,6 +119,44 @@ inline void forEachNeighborGroup(const NeighborList& list, Index i, Fn&& fn) {
       detail::decodeEntries(nb + std::size_t(group) * (wide ? 2 : 1), wide, base, std::min(kChunk, n - group), js);
     fn(static_cast<const Index*>(js + offset), int(std::min<Index>(kLanes, n - group)), group);
   }
+}
+
+// fn(js, ws) for groups of kLanes of the neighbours j of i whose weight weight(j) is not zero:
+// js their indices, ws their weights, the last group padded with weight 0 (and a valid j).
+// For sums over a few of the neighbours (those whose factor changed): the groups hold only
+// them, where forEachNeighborGroup's would also evaluate every neighbour beside one of them.
+// The neighbours are packed without a branch, in the list's order; weight(j) must be finite
+// for any valid j (it is called on the padding lanes too).
+template <class Weight, class Fn>
+inline void forEachWeightedNeighborGroup(const NeighborList& list, Index i, Weight&& weight, Fn&& fn) {
+  alignas(32) Index js[2 * kLanes];
+  alignas(32) Real ws[2 * kLanes];
+  int packed = 0;
+  forEachNeighborGroup(list, i, [&](const Index* group, int m, Index) {
+    // The group's weights and which are not zero; a group without any is skipped whole.
+    alignas(32) Real w[kLanes];
+    unsigned mask = 0;
+    for (int t = 0; t < kLanes; ++t) {
+      w[t] = (t < m ? Real(1) : Real(0)) * weight(group[t]);
+      mask |= (w[t] != Real(0) ? 1u : 0u) << t;
+    }
+    if (!mask) return;
+    detail::packLanes(group, w, mask, js + packed, ws + packed, packed);
+    if (packed >= kLanes) {
+      fn(static_cast<const Index*>(js), static_cast<const Real*>(ws));
+      packed -= kLanes;
+      for (int t = 0; t < packed; ++t) {
+        js[t] = js[kLanes + t];
+        ws[t] = ws[kLanes + t];
+      }
+    }
+  });
+  if (packed == 0) return;
+  for (int t = packed; t < kLanes; ++t) {
+    js[t] = js[0];
+    ws[t] = Real(0);
+  }
+  fn(static_cast<const Index*>(js), static_cast<const Real*>(ws));
 }
 
 // body(t, j, w) for every lane t of every group: j the neighbour, w its weight; or body(t, j,

@@ -66,8 +66,8 @@ Real predictWithOutflows(const TransportInputs& in, const CubicSplineKernel& ker
 
 // Particle i's prediction with the pairs' factors lambda_ij = min(lambda_i, lambda_j), `pred`
 // holding its unscaled one. A limited particle (lambda_i < 1) is predicted again from alpha^n,
-// every pair scaled; otherwise lambda_ij = lambda_j, and only the groups of neighbours holding
-// a limited one add their change dt sum_j (lambda_j - 1) T_ij.
+// every pair scaled; otherwise lambda_ij = lambda_j, and only the pairs with a limited
+// neighbour add their change dt sum_j (lambda_j - 1) T_ij.
 template <Index KC>
 void limitPrediction(const TransportInputs& in, const CubicSplineKernel& kernel, Index i, const Real* lambda,
                      Real* pred) {
@@ -94,10 +94,14 @@ void limitPrediction(const TransportInputs& in, const CubicSplineKernel& kernel,
       add(js, m, [li](Real lj) { return std::min(li, lj); });
     });
   } else {
-    forEachNeighborGroup(*in.neighbors, i, [&](const Index* js, int m, Index) {
-      unsigned any = 0;
-      for (int t = 0; t < kLanes; ++t) any |= unsigned(lambda[js[t]] < Real(1));
-      if (any) add(js, m, [](Real lj) { return lj - Real(1); });
+    // Only the pairs with a limited neighbour change, packed into groups of their own.
+    auto change = [lambda](Index j) { return lambda[j] - Real(1); };
+    forEachWeightedNeighborGroup(*in.neighbors, i, change, [&](const Index* js, const Real* ws) {
+      for (int t = 0; t < kLanes; ++t) {
+        const Index j = js[t];
+        const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
+        forEachPhase<KC ? KC - 1 : 0>(D, [&](Index k) { acc[k][t] += ws[t] * pairFlux(terms, geo, i, j, k); });
+      }
     });
   }
   finishPrediction(terms, in.dt, acc, pred);
