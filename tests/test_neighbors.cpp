@@ -304,7 +304,8 @@ TEST(NeighborList, WeightedGroupsHoldExactlyTheNeighboursOfNonzeroWeight) {
       std::vector<Real> seenWeight;
       for (Index j : list[i])
         if (weight[j] != Real(0)) expected.push_back(j);
-      forEachWeightedNeighborGroup(list, i, [&](Index j) { return weight[j]; }, [&](const Index* js, const Real* ws) {
+      auto weightOf = [&](Index j) { return weight[j]; };
+      auto record = [&](const Index* js, const Real* ws) {
         for (int t = 0; t < kLanes; ++t) {
           ASSERT_LT(js[t], n);
           if (ws[t] != Real(0)) {
@@ -312,7 +313,8 @@ TEST(NeighborList, WeightedGroupsHoldExactlyTheNeighboursOfNonzeroWeight) {
             seenWeight.push_back(ws[t]);
           }
         }
-      });
+      };
+      forEachWeightedNeighborGroup(list, i, weightOf, record);
       ASSERT_EQ(seen, expected) << "particle " << i << ", share " << share;
       for (std::size_t k = 0; k < seen.size(); ++k) ASSERT_EQ(seenWeight[k], weight[seen[k]]);
     }
