@@ -37,6 +37,14 @@ SortedSet sortByCell(const UniformGrid& grid, const Box& domain, const std::vect
   return s;
 }
 
+// n points drawn uniformly in the cube [0, side]^3.
+std::vector<Vec3> randomPoints(std::mt19937& rng, std::size_t n, float side) {
+  std::uniform_real_distribution<float> u(0.f, side);
+  std::vector<Vec3> x(n);
+  for (Vec3& p : x) p = {u(rng), u(rng), u(rng)};
+  return x;
+}
+
 // Pairs (id_i, id_j) with |x_i - x_j| < h, i != j.
 std::set<std::pair<Index, Index>> bruteForce(const std::vector<Vec3>& x, Real h) {
   std::set<std::pair<Index, Index>> pairs;
@@ -119,9 +127,7 @@ TEST(CellSort, OrdersByCellStablyAndRemovesParticlesOutsideTheDomain) {
 
 TEST(NeighborList, EqualsBruteForceOnRandomParticles) {
   std::mt19937 rng(7);
-  std::uniform_real_distribution<float> u(0.f, 0.3f);
-  std::vector<Vec3> x(3000);
-  for (Vec3& p : x) p = {u(rng), u(rng), u(rng)};
+  const std::vector<Vec3> x = randomPoints(rng, 3000, 0.3f);
   const Real h = 0.04f;
   const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(0.3, 0.3, 0.3), h);
   const SortedSet s = sortByCell(grid, Box{{0, 0, 0}, {0.3, 0.3, 0.3}}, x);
@@ -286,9 +292,7 @@ TEST(NeighborList, VectorisedLoopsPadTheLastGroupWithValidIndices) {
 // across groups and left partly full.
 TEST(NeighborList, WeightedGroupsHoldExactlyTheNeighboursOfNonzeroWeight) {
   std::mt19937 rng(4);
-  std::uniform_real_distribution<float> u(0.f, 0.2f);
-  std::vector<Vec3> x(2000);
-  for (Vec3& p : x) p = {u(rng), u(rng), u(rng)};
+  const std::vector<Vec3> x = randomPoints(rng, 2000, 0.2f);
   const Real h = 0.03f;
   const UniformGrid grid(Vec3d(0, 0, 0), Vec3d(0.2, 0.2, 0.2), h);
   const SortedSet s = sortByCell(grid, Box{{0, 0, 0}, {0.2, 0.2, 0.2}}, x);

@@ -60,9 +60,6 @@ inline void decodeEntries(const NeighborList::Entry* e, bool wide, Index base, I
 #endif
 }
 
-// Appends the lanes of a group whose weight is not zero to (js, ws), in order, and adds their
-// count to `packed`; mask has bit t set where w[t] is not zero, and (js, ws) have room for
-// kLanes entries whatever the count.
 #if defined(__AVX2__)
 // The lanes set in each 8-bit mask, in order, one per byte.
 inline constexpr auto kPackOrder = [] {
@@ -76,6 +73,9 @@ inline constexpr auto kPackOrder = [] {
 }();
 #endif
 
+// Appends the lanes of a group whose weight is not zero to (js, ws), in order, and adds their
+// count to `packed`; mask has bit t set where w[t] is not zero, and (js, ws) have room for
+// kLanes entries whatever the count.
 template <class R>
 inline void packLanes(const Index* group, const R* w, unsigned mask, Index* js, R* ws, int& packed) {
 #if defined(__AVX2__)

@@ -336,7 +336,7 @@ bool gatherCandidates(const UniformGrid& grid, int cx, int cy, int cz, ConstVec3
             _mm512_add_ps(_mm512_add_ps(excess(px, lox, hix), excess(py, loy, hiy)), excess(pz, loz, hiz));
         const __mmask16 keep = _mm512_mask_cmp_ps_mask(valid, d2, limit, _CMP_LT_OQ);
         // Compressed in registers and stored whole (the buffer has 16 to spare): a compressing
-        // store to memory is microcoded on AMD's Zen 4, where it made the search 3 times slower.
+        // store to memory is microcoded on AMD's Zen 4, where it made the search 3 to 4 times slower.
         _mm512_storeu_ps(buf.x + o, _mm512_maskz_compress_ps(keep, px));
         _mm512_storeu_ps(buf.y + o, _mm512_maskz_compress_ps(keep, py));
         _mm512_storeu_ps(buf.z + o, _mm512_maskz_compress_ps(keep, pz));

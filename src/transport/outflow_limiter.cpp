@@ -80,29 +80,25 @@ void limitPrediction(const TransportInputs& in, const CubicSplineKernel& kernel,
   if (limited)
     for (Index k = 0; k < K; ++k) pred[k] = in.alpha[std::size_t(i) * K + k];
   Real acc[KC ? KC - 1 : kMaxPhases][kLanes] = {};
-  // The pair's factor, or its change; the padding lanes (t >= m) add nothing.
-  auto add = [&](const Index* js, int m, auto&& factor) {
+  // Adds the pairs (i, js[t]) with weights ws[t]: their factors, or their changes.
+  auto add = [&](const Index* js, const Real* ws) {
     for (int t = 0; t < kLanes; ++t) {
       const Index j = js[t];
-      const Real w = (t < m ? Real(1) : Real(0)) * factor(lambda[j]);
       const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
-      forEachPhase<KC ? KC - 1 : 0>(D, [&](Index k) { acc[k][t] += w * pairFlux(terms, geo, i, j, k); });
+      forEachPhase<KC ? KC - 1 : 0>(D, [&](Index k) { acc[k][t] += ws[t] * pairFlux(terms, geo, i, j, k); });
     }
   };
   if (limited) {
+    // Every pair, by min(lambda_i, lambda_j); the padding lanes (t >= m) add nothing.
     forEachNeighborGroup(*in.neighbors, i, [&](const Index* js, int m, Index) {
-      add(js, m, [li](Real lj) { return std::min(li, lj); });
+      alignas(32) Real ws[kLanes];
+      for (int t = 0; t < kLanes; ++t) ws[t] = (t < m ? Real(1) : Real(0)) * std::min(li, lambda[js[t]]);
+      add(js, ws);
     });
   } else {
     // Only the pairs with a limited neighbour change, packed into groups of their own.
-    auto change = [lambda](Index j) { return lambda[j] - Real(1); };
-    forEachWeightedNeighborGroup(*in.neighbors, i, change, [&](const Index* js, const Real* ws) {
-      for (int t = 0; t < kLanes; ++t) {
-        const Index j = js[t];
-        const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
-        forEachPhase<KC ? KC - 1 : 0>(D, [&](Index k) { acc[k][t] += ws[t] * pairFlux(terms, geo, i, j, k); });
-      }
-    });
+    forEachWeightedNeighborGroup(
+        *in.neighbors, i, [lambda](Index j) { return lambda[j] - Real(1); }, add);
   }
   finishPrediction(terms, in.dt, acc, pred);
 }
