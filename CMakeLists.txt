@@ -124,7 +124,8 @@ target_link_libraries(mixsph_transport PUBLIC mixsph_neighbors mixsph_particles)
 add_library(mixsph_mixture STATIC src/mixture/mixture_solver.cpp src/mixture/density_pressure.cpp
                                   src/mixture/pair_forces.cpp src/mixture/phase_velocities.cpp
                                   src/mixture/diagnostics.cpp src/mixture/fluid_sources.cpp
-                                  src/mixture/phase_control.cpp)
+                                  src/mixture/phase_control.cpp src/mixture/pressure_solve.cpp
+                                  src/mixture/incompressible_step.cpp)
 target_link_libraries(mixsph_mixture PUBLIC mixsph_transport mixsph_boundaries mixsph_particles)
 
 # Controls of individual phases (SPEC section 5): far field, control particles, image

@@ -144,6 +144,20 @@ TEST(Unmixing, TheSmallSceneSeparatesLightAboveHeavy) {
   for (double err : e.maxVolumeError) EXPECT_LT(err, 1e-4);
 }
 
+TEST(Unmixing, TheSmallSceneSeparatesUnderDfsphToo) {
+  Scene scene = test::sceneFile("scenes/unmixing_small.json",
+                                {"time.end=0.6", "model.pressure=dfsph", "time.cfl=null", "time.step=0.002"});
+  Simulation sim(scene, "unmixing_small");
+  const Extremes e = runAndWatch(sim);
+  const Separation d = measureSeparation(sim.solver());
+  RecordProperty("centroid_gap_m", std::to_string(d.centroidGap));
+  RecordProperty("light_above_heavy", std::to_string(d.lightAboveHeavy));
+  EXPECT_GT(d.centroidGap, 0.04);
+  EXPECT_GT(d.lightAboveHeavy, 0.95);
+  EXPECT_GT(volumeAbove(sim.solver(), 0, medianHeight(sim.solver())), 0.9);
+  for (double err : e.maxVolumeError) EXPECT_LT(err, 1e-4);
+}
+
 TEST(Unmixing, TheSmallSceneThrowsNoSprayAndSeparatesAsTheFirstWallsDid) {
   // The first round's walls threw 105 g of fluid above 0.35 m by 0.4 s, from jets at the
   // tank's edges, and separated at 0.218 s (docs/validation.md, walls).

@@ -71,10 +71,11 @@ TEST(Scene, MinimalSceneLoadsWithDefaults) {
 TEST(Scene, ErrorsNameTheJsonPath) {
   EXPECT_EQ(errorWith("phases[1].density=-1"), "s.json: phases[1].density: must be > 0, got -1");
   EXPECT_EQ(errorWith("particles.spacing=0"), "s.json: particles.spacing: must be > 0, got 0");
-  EXPECT_EQ(errorWith("model.dragg=1"),
-            "s.json: model.dragg: unknown field; valid here: type, pressure, boundary, speed_of_sound, stiffness, "
-            "viscosity, wall_viscosity, gravity, drag, diffusion, transport, separation, equilibrium_response, "
-            "phase_threshold, epsilon");
+  EXPECT_EQ(
+      errorWith("model.dragg=1"),
+      "s.json: model.dragg: unknown field; valid here: type, pressure, incompressible, boundary, speed_of_sound, "
+      "stiffness, viscosity, wall_viscosity, gravity, drag, diffusion, transport, separation, equilibrium_response, "
+      "phase_threshold, epsilon");
   EXPECT_EQ(errorWith("model.drag.integration=\"fast\""),
             "s.json: model.drag.integration: unknown value \"fast\"; valid: `explicit` | `implicit`");
   EXPECT_EQ(errorWith("model.transport.correction=3"), "s.json: model.transport.correction: must be a string, got 3");
@@ -84,8 +85,9 @@ TEST(Scene, ErrorsNameTheJsonPath) {
   EXPECT_EQ(errorWith("fluid[0].max=[0.05,0.05,0.5]"),
             "s.json: fluid[0]: the region [0, 0, 0] to [0.05, 0.05, 0.5] lies outside the domain [0, 0, 0] to "
             "[0.1, 0.1, 0.1]");
-  EXPECT_EQ(errorWith("fluid[0].type=\"torus\""),
-            "s.json: fluid[0].type: unknown type \"torus\"; valid: `box` | `sphere` | `cylinder` | `revolution` | `mesh`");
+  EXPECT_EQ(
+      errorWith("fluid[0].type=\"torus\""),
+      "s.json: fluid[0].type: unknown type \"torus\"; valid: `box` | `sphere` | `cylinder` | `revolution` | `mesh`");
   EXPECT_EQ(errorWith("fluid[0].type=\"sphere\""),
             "s.json: fluid[0].min: unknown field; valid here: center, radius, scale, rotate, translate, fractions, "
             "fractions_below, fractions_above, plane, velocity");

@@ -63,8 +63,15 @@ TEST(Walls, DefaultWallsDoNotBrakeADamBreakFront) {
 // The tank of the issue that set the walls' contract: 0.2 x 0.15 x 0.2 m filled from wall to
 // wall at s = 0.01 m, every default (c_CFL 0.9): over [0.5, 1] s no particle is faster than
 // 0.05 m/s and no pressure exceeds 2 rho g H. The first walls reached 0.48 m/s and 13 rho g H.
-TEST(Walls, ATankFilledFromWallToWallStaysAtRest) {
-  const RestTank r = measureRestTank({}, 1.0);
+// The same bounds hold under DFSPH at a step of 1 ms (ten times WCSPH's).
+class RestTankTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RestTankTest, ATankFilledFromWallToWallStaysAtRest) {
+  const std::vector<std::string> set =
+      std::string(GetParam()) == "dfsph"
+          ? std::vector<std::string>{"model.pressure=dfsph", "time.cfl=null", "time.step=0.001"}
+          : std::vector<std::string>{};
+  const RestTank r = measureRestTank(set, 1.0);
   RecordProperty("max_speed", std::to_string(r.maxSpeed));
   RecordProperty("max_pressure_rhogh", std::to_string(r.maxPressure));
   EXPECT_LT(r.maxSpeed, 0.05);
@@ -73,4 +80,5 @@ TEST(Walls, ATankFilledFromWallToWallStaysAtRest) {
   // A closed tank can only lose energy (the first walls fed it 9.5e-3 J/kg).
   EXPECT_LT(r.energyGrowth, 1e-5);
 }
-
+INSTANTIATE_TEST_SUITE_P(Walls, RestTankTest, ::testing::Values("wcsph", "dfsph"),
+                         [](const ::testing::TestParamInfo<const char*>& p) { return std::string(p.param); });

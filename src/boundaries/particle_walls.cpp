@@ -48,6 +48,37 @@ void ParticleWalls::addDensity(const ExecutionPolicy& policy, const CubicSplineK
   if (!moving_.empty()) add(moving_.view(), movingNeighbors_);
 }
 
+void ParticleWalls::velocityGradients(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef,
+                                      ConstVec3ArrayView x, std::span<Vec3> G, std::span<Real> c) const {
+  const CubicSplineKernel kernel = kernelRef;
+  auto add = [&](const WallSampleView& walls, const NeighborList& neighbors) {
+    const ConstVec3ArrayView xb = walls.x;
+    const auto Vb = walls.volume;
+    const auto vb = walls.velocity;
+    forEachParticle(policy, x.size(), [&](Index i) {
+      if (neighbors[i].empty()) return;
+      const Vec3 xi = x[i];
+      Real gx[kLanes] = {}, gy[kLanes] = {}, gz[kLanes] = {}, sc[kLanes] = {};
+      forEachNeighborLane(neighbors, i, [&](int t, Index b, Real w) {
+        const Vec3 x_ib = xi - xb[b];
+        const Real s = w * Vb[b] * kernel.gradFactor(std::sqrt(squaredNorm(x_ib)));
+        gx[t] += s * x_ib.x;
+        gy[t] += s * x_ib.y;
+        gz[t] += s * x_ib.z;
+        if (!vb.empty()) sc[t] += s * dot(vb[b], x_ib);
+      });
+      G[i] += laneSum(gx, gy, gz);
+      c[i] += laneSum(sc);
+    });
+  };
+  forEachParticle(policy, x.size(), [&](Index i) {
+    G[i] = Vec3{};
+    c[i] = 0;
+  });
+  add(particles_.view(), neighbors_);
+  if (!moving_.empty()) add(moving_.view(), movingNeighbors_);
+}
+
 void ParticleWalls::addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
                               std::span<Vec3> f) const {
   addForcesOf(particles_.view(), neighbors_, policy, kernel, in, f);

@@ -53,6 +53,8 @@ class ParticleWalls final : public BoundaryModel {
                      ConstVec3ArrayView x, std::span<const Index> fluidCellStart) override;
   void addDensity(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, ConstVec3ArrayView x,
                   std::span<Real> ratio) const override;
+  void velocityGradients(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, ConstVec3ArrayView x,
+                         std::span<Vec3> G, std::span<Real> c) const override;
   void addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
                  std::span<Vec3> f) const override;
 

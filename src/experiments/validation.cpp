@@ -79,11 +79,12 @@ const char* integrationName(DragIntegration integration) {
   return integration == DragIntegration::Explicit ? "explicit" : "implicit";
 }
 
-TerminalDrift measureTerminalDrift(DragIntegration integration, bool quick, ExecutionPolicy policy,
-                                   MixtureModel model) {
+TerminalDrift measureTerminalDrift(DragIntegration integration, bool quick, ExecutionPolicy policy, MixtureModel model,
+                                   const std::vector<std::string>& overrides) {
   std::vector<std::string> set{std::string("model.drag.integration=") + integrationName(integration)};
   if (model == MixtureModel::Equilibrium) set.insert(set.end(), {"model.type=equilibrium", "model.separation=0.005"});
   if (quick) set.insert(set.end(), kQuickColumn.begin(), kQuickColumn.end());
+  set.insert(set.end(), overrides.begin(), overrides.end());
   Simulation sim(experimentScene(kColumn, set, "terminal-drift"), "terminal-drift", policy);
   MixtureSolver& s = sim.solver();
   const Index K = s.phases().count();
@@ -144,9 +145,11 @@ TerminalDrift measureTerminalDrift(DragIntegration integration, bool quick, Exec
   return r;
 }
 
-DragRelaxation measureDragRelaxation(DragIntegration integration, bool quick, ExecutionPolicy policy) {
+DragRelaxation measureDragRelaxation(DragIntegration integration, bool quick, ExecutionPolicy policy,
+                                     const std::vector<std::string>& overrides) {
   std::vector<std::string> set{std::string("model.drag.integration=") + integrationName(integration)};
   if (quick) set.push_back("particles.spacing=0.01");
+  set.insert(set.end(), overrides.begin(), overrides.end());
   Simulation sim(experimentScene(kFreeCube, set, "drag-relaxation"), "drag-relaxation", policy);
   MixtureSolver& s = sim.solver();
   const Index n = s.particleCount();
@@ -197,7 +200,8 @@ DragRelaxation measureDragRelaxation(DragIntegration integration, bool quick, Ex
   return r;
 }
 
-Hydrostatic measureHydrostatic(bool twoLayers, bool quick, ExecutionPolicy policy) {
+Hydrostatic measureHydrostatic(bool twoLayers, bool quick, ExecutionPolicy policy,
+                               const std::vector<std::string>& overrides) {
   // One layer: a 1:1 mixture of two phases of equal density. Two layers: pure heavy under
   // pure light. In neither may the fractions change at rest.
   std::vector<std::string> set{"model.drag.coefficient=10", "model.drag.integration=implicit",
@@ -211,6 +215,7 @@ Hydrostatic measureHydrostatic(bool twoLayers, bool quick, ExecutionPolicy polic
            "fluid[0].max=[0.1,0.15,0.1]",
            R"(fluid[1]={"type":"box","min":[0,0.15,0],"max":[0.1,0.3,0.1],"fractions":[1,0]})"};
   if (quick) set.insert(set.end(), {"particles.spacing=0.01", "time.step=1e-4"});
+  set.insert(set.end(), overrides.begin(), overrides.end());
   Simulation sim(experimentScene(kColumn, set, "hydrostatic"), "hydrostatic", policy);
   MixtureSolver& s = sim.solver();
   const Index n = s.particleCount();

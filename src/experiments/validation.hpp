@@ -25,8 +25,10 @@ struct TerminalDrift {
 };
 // With model Equilibrium, the same column with the equilibrium model's drift at C_m = 1 / k_d,
 // which SPEC section 6 links to the dynamic model's terminal drift (`integration` unused).
+// `overrides` are scene settings applied last (e.g. the pressure solver).
 TerminalDrift measureTerminalDrift(DragIntegration integration, bool quick, ExecutionPolicy policy = {},
-                                   MixtureModel model = MixtureModel::Dynamic);
+                                   MixtureModel model = MixtureModel::Dynamic,
+                                   const std::vector<std::string>& overrides = {});
 
 // A free cube of uniform two-phase mixture, without gravity or walls, with an initial slip
 // and no momentum: the slip decays as exp(-k_d rho_m (alpha_2/rho_1 + alpha_1/rho_2) t) (explicit drag: by the exact
@@ -40,7 +42,8 @@ struct DragRelaxation {
   double maxMomentumError = 0, maxStepMomentumError = 0;
   Table history;  // time, slip, analytic slip, momentum
 };
-DragRelaxation measureDragRelaxation(DragIntegration integration, bool quick, ExecutionPolicy policy = {});
+DragRelaxation measureDragRelaxation(DragIntegration integration, bool quick, ExecutionPolicy policy = {},
+                                     const std::vector<std::string>& overrides = {});
 
 // A column at rest (one layer, or heavy under light): time-averaged pressure in height bins
 // against rho g (H - y), below the surface layer; fractions must not change.
@@ -49,7 +52,8 @@ struct Hydrostatic {
   double maxAlphaChange = 0, meanDensityError = 0, maxSpeed = 0;
   Table profile;  // y, measured p, expected p
 };
-Hydrostatic measureHydrostatic(bool twoLayers, bool quick, ExecutionPolicy policy = {});
+Hydrostatic measureHydrostatic(bool twoLayers, bool quick, ExecutionPolicy policy = {},
+                               const std::vector<std::string>& overrides = {});
 
 // How far two phases (0 light, 1 heavy) have separated.
 struct Separation {

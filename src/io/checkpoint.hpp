@@ -18,7 +18,8 @@
 
 namespace mixsph {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+// 2: the solver's state holds the last time step taken (DFSPH's parts).
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 struct CheckpointHeader {
   std::uint32_t version = kCheckpointVersion;

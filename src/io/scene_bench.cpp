@@ -94,27 +94,41 @@ schema::Json benchWholeRun(const Scene& scene, const std::string& source, const 
   const double simulated = solver.time();
   double volumeError = 0;
   for (double e : r.maxVolumeError) volumeError = std::max(volumeError, e);
-  return {{"case", sim.scene().name},
-          {"N", n0},
-          {"N_end", solver.particleCount()},
-          {"steps", r.steps},
-          {"simulated_s", simulated},
-          {"wall_s", r.wallSeconds},
-          {"neighbors_ms", r.meanMs.neighbors},
-          {"density_ms", r.meanMs.density},
-          {"momentum_ms", r.meanMs.momentum},
-          {"transport_ms", r.meanMs.transport},
-          {"control_ms", r.meanMs.control},
-          {"ms_per_step", r.meanMs.step},
-          {"sec_per_frame", r.frames > 1 ? r.wallSeconds / double(r.frames - 1) : r.wallSeconds},
-          {"wall_s_per_simulated_s", simulated > 0 ? r.wallSeconds / simulated : 0.0},
-          {"corrected_per_step", corrected / steps},
-          {"clamped_per_step", clamped / steps},
-          {"max_volume_rel_error", volumeError},
-          {"status", r.completed ? std::string("completed") : r.failure},
-          {"threads", resolvedThreadCount(solver.policy())},
-          {"precision", build::precision()},
-          {"native_tuning", build::nativeTuning()}};
+  schema::Json out = {{"case", sim.scene().name},
+                      {"N", n0},
+                      {"N_end", solver.particleCount()},
+                      {"steps", r.steps},
+                      {"simulated_s", simulated},
+                      {"wall_s", r.wallSeconds},
+                      {"neighbors_ms", r.meanMs.neighbors},
+                      {"density_ms", r.meanMs.density},
+                      {"momentum_ms", r.meanMs.momentum},
+                      {"transport_ms", r.meanMs.transport},
+                      {"control_ms", r.meanMs.control},
+                      {"ms_per_step", r.meanMs.step},
+                      {"sec_per_frame", r.frames > 1 ? r.wallSeconds / double(r.frames - 1) : r.wallSeconds},
+                      {"wall_s_per_simulated_s", simulated > 0 ? r.wallSeconds / simulated : 0.0},
+                      {"corrected_per_step", corrected / steps},
+                      {"clamped_per_step", clamped / steps},
+                      {"max_volume_rel_error", volumeError},
+                      {"status", r.completed ? std::string("completed") : r.failure},
+                      {"threads", resolvedThreadCount(solver.policy())},
+                      {"precision", build::precision()},
+                      {"native_tuning", build::nativeTuning()}};
+  if (solver.params().pressure == PressureSolver::Dfsph) {
+    // The steps' parts and the solves' work (mixture/incompressible_step.cpp).
+    const PressureReport& p = solver.lastPressure();
+    const double parts = double(std::max<std::uint64_t>(p.parts, 1));
+    out["pressure"] = "dfsph";
+    out["parts"] = p.parts;
+    out["ms_per_part"] = r.wallSeconds * 1e3 / parts;
+    out["density_iterations_per_part"] = double(p.densityIterationsTotal) / parts;
+    out["divergence_iterations_per_part"] = double(p.divergenceIterationsTotal) / parts;
+    out["mean_compression"] = p.compressionSum / parts;
+  } else {
+    out["pressure"] = "wcsph";
+  }
+  return out;
 }
 
 }  // namespace mixsph

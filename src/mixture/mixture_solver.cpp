@@ -37,7 +37,9 @@ MixtureSolver::MixtureSolver(const SolverParams& params, PhaseTable phases, Init
       policy_(policy),
       kernel_(Real(params.supportRadius())),
       walls_(std::move(walls)),
-      transport_(params.transport) {
+      transport_(params.transport),
+      dt_(params.timeStep),
+      dtLast_(params.timeStep) {
   const Index K = phases_.count();
   fields_.x = store_.addColumns("x");
   fields_.alpha = store_.add<Real>("alpha", K);
@@ -52,6 +54,7 @@ MixtureSolver::MixtureSolver(const SolverParams& params, PhaseTable phases, Init
   // reads a particle's force before it writes its drift, and no one reads the force after.
   fields_.drift = K == 2 ? fields_.f : store_.add<Vec3>("drift", K - 1, FieldRole::Scratch);
   fields_.alphaNext = store_.add<Real>("alphaNext", K, FieldRole::Scratch);
+  if (params_.pressure == PressureSolver::Dfsph) addIncompressibleFields();
 
   const Index n = Index(fluid.x.size());
   initialCount_ = n;
@@ -90,6 +93,31 @@ void MixtureSolver::step() {
     return;
   }
   heldLast_ = false;
+  if (params_.pressure != PressureSolver::Dfsph) {
+    times_ = advance();
+    ++steps_;
+    return;
+  }
+  // DFSPH: the step of the scene in as many equal parts as the velocities allow (substepCount),
+  // counted again before each part, so that the last one ends on the step.
+  StageTimes sum;
+  double done = 0;
+  int substeps = 0;
+  while (done < params_.timeStep * (1 - 1e-9)) {
+    const double rest = params_.timeStep - done;
+    dt_ = rest / double(substepCount(rest));
+    subTime_ = done;
+    sum += advance();
+    done += dt_;
+    ++substeps;
+  }
+  subTime_ = 0;
+  ++steps_;
+  times_ = sum;
+  pressureReport_.substeps = substeps;
+}
+
+StageTimes MixtureSolver::advance() {
   controlMs_ = 0;
   Stopwatch total;
   StageTimes t;
@@ -98,26 +126,33 @@ void MixtureSolver::step() {
     if (!emitters_.empty()) emitFluid();  // 0. emitters insert fluid
     sortAndFindNeighbors();               // 1. sort into the grid (sinks remove fluid), neighbour lists
   }
+  const bool incompressible = params_.pressure == PressureSolver::Dfsph;
   {
     ScopedTimer s(t.density);
-    computeDensityAndPressure();  // 2-3. Eq. 11, 12
+    computeDensityAndPressure();  // 2-3. Eq. 11, 12 (DFSPH: Eq. 11, then its two solves)
+    if (incompressible) {
+      prepareSolves();
+      if (params_.incompressible.divergenceSolve) solveDivergence();
+      computeViscousForces();
+      solveDensity();
+    }
   }
   {
     ScopedTimer s(t.momentum);
-    computeForces();     // 4. Eq. 13, 14
-    updateVelocities();  // 5-6. Eq. 15, 16 (or the equilibrium drift)
-    advect();            // 7.
+    if (!incompressible) computeForces();  // 4. Eq. 13, 14
+    updateVelocities();                    // 5-6. Eq. 15, 16 (or the equilibrium drift)
+    advect();                              // 7.
   }
   {
     ScopedTimer s(t.transport);
     transportPhases();      // 8. Algorithm 2
     updateFromFractions();  // 9. normalised fractions -> rho_m, m
   }
-  ++steps_;
   t.step = total.milliseconds();
   t.control = controlMs_;
-  times_ = t;
+  dtLast_ = dt_;
   checkHealth();
+  return t;
 }
 
 void MixtureSolver::addControl(std::unique_ptr<PhaseControl> control) {
@@ -195,7 +230,7 @@ std::span<const Vec3> MixtureSolver::controlAccelerations() {
   });
   ControlState state;
   state.time = t;
-  state.dt = Real(params_.timeStep);
+  state.dt = Real(dt_);
   state.phases = phases_.count();
   state.rhoK = phases_.restDensities();
   state.threshold = Real(params_.phaseThreshold);
@@ -304,6 +339,17 @@ void MixtureSolver::computeDensityAndPressure() {
   const Real V0 = Real(params_.restVolume());
   computeDensityRatio(policy_, kernel_, V0, neighbors_, x, rho);
   walls_->addDensity(policy_, kernel_, x, rho);
+  if (params_.pressure == PressureSolver::Dfsph) {
+    // The solves find the pressure; until then it is the last step's.
+    const auto rhoM = std::as_const(store_).get(fields_.rhoM);
+    const auto pSolve = std::as_const(store_).get(fields_.pSolve);
+    const auto p = store_.get(fields_.p);
+    forEachParticle(policy_, store_.size(), [&](Index i) {
+      rho[i] *= rhoM[i];
+      p[i] = pSolve[i];
+    });
+    return;
+  }
   computePressure(policy_, Real(params_.resolvedStiffness()), std::as_const(store_).get(fields_.rhoM), rho,
                   store_.get(fields_.p));
 }
@@ -334,7 +380,7 @@ void MixtureSolver::updateVelocities() {
   PhaseVelocityInputs in;
   in.phases = phases_.count();
   in.rhoK = phases_.restDensities();
-  in.dt = Real(params_.timeStep);
+  in.dt = Real(dt_);
   in.gravity = Vec3(params_.gravity);
   in.kd = Real(params_.drag.coefficient);
   in.alpha = s.get(fields_.alpha);
@@ -357,7 +403,7 @@ void MixtureSolver::updateVelocities() {
 void MixtureSolver::advect() {
   const auto x = store_.get(fields_.x);
   const auto u = std::as_const(store_).get(fields_.u);
-  const Real dt = Real(params_.timeStep);
+  const Real dt = Real(dt_);
   forEachParticle(policy_, store_.size(), [&](Index i) {
     x.x[i] += u[i].x * dt;
     x.y[i] += u[i].y * dt;
@@ -370,7 +416,7 @@ TransportInputs MixtureSolver::transportInputs() const {
   const Real h = kernel_.supportRadius();
   TransportInputs in;
   in.phases = phases_.count();
-  in.dt = Real(params_.timeStep);
+  in.dt = Real(dt_);
   in.V0 = Real(params_.restVolume());
   in.diffusion = Real(params_.diffusion);
   in.epsH2 = Real(params_.epsilon) * h * h;
@@ -424,7 +470,7 @@ void MixtureSolver::checkHealth() const {
   const auto uk = store_.get(fields_.uk);
   const auto alpha = store_.get(fields_.alpha);
   // The first offending particle in index order, or n: the same for any thread count.
-  const Real limit = Real(0.5) * kernel_.supportRadius() / Real(params_.timeStep);
+  const Real limit = Real(0.5) * kernel_.supportRadius() / Real(dt_);
   auto& first = healthScratch_;
   first.assign(blockCount(n), n);
   forEachBlock(policy_, n, [&](Index begin, Index end, Index b) {
@@ -458,7 +504,10 @@ void MixtureSolver::changeParams(const SolverParams& params) {
       params.domain.lo != params_.domain.lo || params.domain.hi != params_.domain.hi)
     throw std::invalid_argument("changeParams: spacing, support and domain are fixed for a run");
   const double t = time();
+  if (params.pressure != params_.pressure)
+    throw std::invalid_argument("changeParams: the pressure solver is fixed for a run");
   params_ = params;
+  dt_ = dtLast_ = params_.timeStep;
   transport_ = PhaseTransport(params_.transport);
   // Keep the simulated time continuous across a change of time step.
   steps_ = std::uint64_t(std::llround(t / params_.timeStep));
@@ -469,6 +518,7 @@ void MixtureSolver::saveState(ByteWriter& out) const {
   out.put<std::uint64_t>(phases_.count());
   for (Index c : {initialCount_, removed_, emitted_, sunk_}) out.put<std::uint64_t>(c);
   out.put<std::uint8_t>(heldLast_);
+  out.put(dtLast_);  // DFSPH's warm start scales by the step
   out.putVector(emittedVolume_);
   out.putVector(removedVolume_);
   out.put<std::uint64_t>(emitters_.size());
@@ -483,6 +533,7 @@ void MixtureSolver::loadState(ByteReader& in) {
   Index* counts[] = {&initialCount_, &removed_, &emitted_, &sunk_};
   for (Index* c : counts) *c = Index(in.get<std::uint64_t>());
   heldLast_ = in.get<std::uint8_t>() != 0;
+  dtLast_ = in.get<double>();
   in.getInto(std::span<double>(emittedVolume_), "emitted volumes");
   in.getInto(std::span<double>(removedVolume_), "removed volumes");
   if (in.get<std::uint64_t>() != emitters_.size()) throw StreamError("the emitters differ in number");

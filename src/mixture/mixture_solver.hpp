@@ -45,6 +45,28 @@ struct FluidFields {
   FieldId<Vec3> drift;      // alpha_k u_mk of phases 0..K-2 (the last is minus their sum); f's storage if K = 2
   FieldId<Real> alphaNext;  // alpha^{n+1}, K per particle
   FieldId<Vec3> control;    // a^ctrl_k, K per particle; only once a control is added
+  // model.pressure = "dfsph" only (mixture/incompressible_step.cpp):
+  FieldId<Real> pSolve;    // the density solve's pressure (Pa), its warm start for the next step
+  FieldId<Real> qSolve;    // the divergence solve's pressure impulse (Pa s), likewise
+  FieldId<Real> invRho;    // b_i, the inverse density the pressure force accelerates the mixture by
+  FieldId<Real> diagonal;  // A_i of the Jacobi updates
+  FieldId<Vec3> fv;        // the viscous force per unit volume
+  FieldId<Vec3> v;         // the velocities the solves predict
+  FieldId<Vec3> wallGrad;  // G_i = sum_b V_b grad W_ib
+  FieldId<Real> wallFlux;  // c_i = sum_b V_b v_b . grad W_ib
+};
+
+// What the incompressible solves did (model.pressure = "dfsph"): in the last step, and summed
+// over the run.
+struct PressureReport {
+  int substeps = 1;                                     // parts the last step was taken in
+  int divergenceIterations = 0, densityIterations = 0;  // of the last part
+  double divergenceError = 0;                           // mean max(0, dt D(rho / rho_m)/Dt) before the last update
+  double densityError = 0;  // mean max(0, rho / rho_m - 1) predicted, before the last update
+  double compression = 0;   // mean max(0, rho / rho_m - 1) at the start of the last part
+  // Since the start: parts taken, the solves' iterations, and the compressions summed over the parts.
+  std::uint64_t parts = 0, divergenceIterationsTotal = 0, densityIterationsTotal = 0;
+  double compressionSum = 0;
 };
 
 // Wall-clock milliseconds of the stages of one step (the paper's Table 1 columns).
@@ -73,14 +95,14 @@ struct StageTimes {
 
 class MixtureSolver {
  public:
-  MixtureSolver(const SolverParams& params, PhaseTable phases, InitialFluid fluid,
-                std::unique_ptr<BoundaryModel> walls, ExecutionPolicy policy = {});
+  MixtureSolver(const SolverParams& params, PhaseTable phases, InitialFluid fluid, std::unique_ptr<BoundaryModel> walls,
+                ExecutionPolicy policy = {});
 
   // Advances by one time step; throws BlowUpError if the state stops being finite or a
   // particle moves more than half a support radius in a step.
   void step();
 
-  double time() const { return double(steps_) * params_.timeStep; }
+  double time() const { return double(steps_) * params_.timeStep + subTime_; }
   std::uint64_t stepCount() const { return steps_; }
   const SolverParams& params() const { return params_; }
   const PhaseTable& phases() const { return phases_; }
@@ -114,6 +136,7 @@ class MixtureSolver {
   bool heldLastStep() const { return heldLast_; }
   const StageTimes& lastStepTimes() const { return times_; }
   const TransportReport& lastTransport() const { return transportReport_; }
+  const PressureReport& lastPressure() const { return pressureReport_; }
   // What the phase transport reads, from the current state (step 8; also for the benchmarks and
   // the transport's tests).
   TransportInputs transportInputs() const;
@@ -145,17 +168,27 @@ class MixtureSolver {
   void restartClock() { steps_ = 0; }
 
  private:
-  void emitFluid();                  // step 0 (sources)
-  void sortAndFindNeighbors();       // step 1
-  void computeDensityAndPressure();  // steps 2-3
-  void computeForces();              // step 4
+  StageTimes advance();                 // steps 0-9 by dt_
+  int substepCount(double rest) const;  // DFSPH: parts of `rest` the velocities allow
+  void emitFluid();                     // step 0 (sources)
+  void sortAndFindNeighbors();          // step 1
+  void computeDensityAndPressure();     // steps 2-3
+  // model.pressure = "dfsph" in place of steps 3-4 (mixture/incompressible_step.cpp):
+  void addIncompressibleFields();
+  void prepareSolves();    // b_i, G_i, c_i, A_i at the new positions
+  void solveDivergence();  // the velocities divergence-free
+  void computeViscousForces();
+  void solveDensity();  // the pressure that keeps the density at the rest density
+  struct SolveContext;
+  double jacobiFloor_ = 0;                       // A_i's floor per unit b_i: a tenth of a full neighbourhood's
+  void computeForces();                          // step 4
   std::span<const Vec3> controlAccelerations();  // a^ctrl for step 5, or empty
   std::optional<Vec3d> heldVelocity() const;     // the active prescribed velocity, weighted
   void stepHeld(const Vec3d& velocity);
-  void updateVelocities();           // steps 5-6
-  void advect();                     // step 7
-  void transportPhases();            // step 8
-  void updateFromFractions();        // step 9
+  void updateVelocities();     // steps 5-6
+  void advect();               // step 7
+  void transportPhases();      // step 8
+  void updateFromFractions();  // step 9
   void checkHealth() const;
 
   SolverParams params_;
@@ -170,8 +203,12 @@ class MixtureSolver {
   NeighborList neighbors_;
   PhaseTransport transport_;
   TransportReport transportReport_{};
+  PressureReport pressureReport_{};
+  mutable BlockReduction<double> errorSum_;  // the solves' errors, the substeps' largest rate
   StageTimes times_;
   std::uint64_t steps_ = 0;
+  double dt_ = 0, dtLast_ = 0;  // the time step being taken (a part of the scene's with DFSPH), the last one
+  double subTime_ = 0;          // time since the start of the scene's step (DFSPH's parts)
   Index initialCount_ = 0, removed_ = 0, emitted_ = 0, sunk_ = 0;
   std::vector<std::unique_ptr<PhaseControl>> controls_;
   bool heldLast_ = false;

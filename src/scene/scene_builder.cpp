@@ -140,8 +140,8 @@ SampledScene sampleScene(const Scene& scene, const std::string& where) {
       const std::unique_ptr<Shape> shape = makeShape(wall, wall.type, path);
       ShellOptions options;
       options.layers = wall.layers;
-      ShellSamples shell = sampleShell(*shape, lattice,
-                                       wall.side == WallSide::Inside ? FluidSide::Inside : FluidSide::Outside, options);
+      ShellSamples shell =
+          sampleShell(*shape, lattice, wall.side == WallSide::Inside ? FluidSide::Inside : FluidSide::Outside, options);
       if (shell.x.empty()) throw InputError(path, "the wall holds no boundary particle");
       samples.x = std::move(shell.x);
       samples.normal = std::move(shell.normal);
@@ -161,6 +161,8 @@ SampledScene sampleScene(const Scene& scene, const std::string& where) {
   std::vector<Index>& blockOf = s.blockOf;
   const CubicSplineKernel kernel(Real(scene.solver.supportRadius()));
   std::vector<LatticeResponse> lattices;  // per particle, of its block's lattice
+  // An incompressible fluid at rest has its rest density at every depth: DFSPH starts uncompressed.
+  const bool compress = scene.initial.hydrostatic && scene.solver.pressure == PressureSolver::Wcsph;
   for (std::size_t b = 0; b < scene.fluid.size(); ++b) {
     const FluidBlockSpec& block = scene.fluid[b];
     const std::string path = where + ": " + schema::elementPath("fluid", b);
@@ -187,11 +189,11 @@ SampledScene sampleScene(const Scene& scene, const std::string& where) {
       for (Index k = 0; k < K; ++k) s.fluid.alpha.push_back(Real(fractions[k]));
       blockOf.push_back(Index(b));
     }
-    if (scene.initial.hydrostatic)
+    if (compress)
       lattices.insert(lattices.end(), points.size(),
                       latticeResponse(kernel, step, scene.solver.restVolume(), scene.solver.gravity));
   }
-  if (scene.initial.hydrostatic)
+  if (compress)
     compressHydrostatically(s.fluid, PhaseTable(scene.phases), scene.solver.resolvedStiffness(), scene.solver.gravity,
                             spacing, lattices);
   checkClearOfWalls(s, scene, blockOf, where);

@@ -21,7 +21,8 @@ void addShape(Object<S>& o, const std::string& type) {
       .number("degrees", &RotationSpec::degrees, {.unit = "deg", .doc = "Angle, right-handed about the axis."});
   if (type == "sphere") {
     o.vector3("center", &S::center, {.unit = "m", .doc = "Centre.", .required = true})
-        .number("radius", &S::radius, {.unit = "m", .doc = "Radius.", .min = 0, .minExclusive = true, .required = true});
+        .number("radius", &S::radius,
+                {.unit = "m", .doc = "Radius.", .min = 0, .minExclusive = true, .required = true});
   } else if (type == "cylinder") {
     o.vector3("base", &S::base, {.unit = "m", .doc = "Centre of one end.", .required = true})
         .vector3("axis", &S::axis, {.doc = "Direction of the axis from `base` (any length but zero)."})
@@ -100,13 +101,61 @@ Object<Scene> buildSceneSchema() {
                        "from the first prediction, in 16 bits (about 60 B more per particle; the transport is about "
                        "a quarter faster where a third of the particles go negative, as in a splash, and the "
                        "rounding costs some conservation)."})
-      .boolean("carry_momentum", &TransportParams::carryMomentum,
-               {.doc = "Phase volume that moves into a particle brings its phase velocity: after the transport, "
-                       "u_k becomes the volume-weighted mean of the volume that stayed and the volume that came in "
-                       "(the u_k . grad u_k term the paper drops, in donor-cell form), so the transport keeps every "
-                       "phase's momentum (exactly with `limiter`). Off by default (the paper's model): the extra pass over "
-                       "the pairs costs about twice the transport's own time (unmixing.json: 14.3 against 4.9 ms "
-                       "per step)."});
+      .boolean(
+          "carry_momentum", &TransportParams::carryMomentum,
+          {.doc = "Phase volume that moves into a particle brings its phase velocity: after the transport, "
+                  "u_k becomes the volume-weighted mean of the volume that stayed and the volume that came in "
+                  "(the u_k . grad u_k term the paper drops, in donor-cell form), so the transport keeps every "
+                  "phase's momentum (exactly with `limiter`). Off by default (the paper's model): the extra pass over "
+                  "the pairs costs about twice the transport's own time (unmixing.json: 14.3 against 4.9 ms "
+                  "per step)."});
+
+  Object<IncompressibleParams> incompressible("the incompressible solves of `pressure: dfsph`");
+  incompressible
+      .number("density_tolerance", &IncompressibleParams::densityTolerance,
+              {.unit = "",
+               .doc = "The constant-density solve iterates until the mean compression the step would leave, "
+                      "mean max(0, rho / rho_m - 1), is at most this.",
+               .min = 0,
+               .minExclusive = true})
+      .number("divergence_tolerance", &IncompressibleParams::divergenceTolerance,
+              {.unit = "",
+               .doc = "The divergence-free solve iterates until the mean compression rate times the time step, "
+                      "mean max(0, dt D(rho / rho_m)/Dt), is at most this.",
+               .min = 0,
+               .minExclusive = true})
+      .boolean("divergence_solve", &IncompressibleParams::divergenceSolve,
+               {.doc = "Make the velocities divergence-free at the start of each step (Bender & Koschier 2015); "
+                       "false: the constant-density solve alone."})
+      .integer("max_iterations", &IncompressibleParams::maxIterations,
+               {.doc = "Jacobi iterations of each solve at most.", .min = 1, .max = 10000})
+      .number("relaxation", &IncompressibleParams::relaxation,
+              {.unit = "", .doc = "omega of the relaxed Jacobi updates.", .min = 0, .max = 1, .minExclusive = true})
+      .number("warm_start", &IncompressibleParams::warmStart,
+              {.unit = "",
+               .doc = "Each solve starts from this share of the last step's pressure and only adds to it where the "
+                      "fluid would be compressed: a region that came out slightly expanded keeps most of its "
+                      "pressure for a step instead of dropping into free fall (0: from zero; near 1 the "
+                      "pressure ratchets up).",
+               .min = 0,
+               .max = 0.95})
+      .number("cfl", &IncompressibleParams::cfl,
+              {.unit = "",
+               .doc = "The scene's time step is taken in as many equal parts as needed for every particle to move "
+                      "at most this many particle spacings in each (and for the explicit viscosity to stay stable, "
+                      "dt <= h^2 / (4 eta)).",
+               .min = 0,
+               .max = 2,
+               .minExclusive = true})
+      .number("drift_cfl", &IncompressibleParams::driftCfl,
+              {.unit = "",
+               .doc = "Likewise for the phases: a phase drifts at most this many particle spacings relative to the "
+                      "mixture in each part.",
+               .min = 0,
+               .max = 4,
+               .minExclusive = true})
+      .integer("max_substeps", &IncompressibleParams::maxSubsteps,
+               {.doc = "Parts of a step at most.", .min = 1, .max = 1000000});
 
   Object<SolverParams> model("the mixture model and its numerics");
   model
@@ -114,8 +163,12 @@ Object<Scene> buildSceneSchema() {
               {{"dynamic", MixtureModel::Dynamic}, {"equilibrium", MixtureModel::Equilibrium}},
               {.doc = "`dynamic`: phase velocities tracked (Jiang & Lan 2021); `equilibrium`: local-equilibrium "
                       "drift of the previous model (Jiang et al. 2020)."})
-      .choice("pressure", &SolverParams::pressure, {{"wcsph", PressureSolver::Wcsph}},
-              {.doc = "Pressure solver: weakly compressible SPH with the Tait equation (Eq. 12)."})
+      .choice("pressure", &SolverParams::pressure, {{"wcsph", PressureSolver::Wcsph}, {"dfsph", PressureSolver::Dfsph}},
+              {.doc = "Pressure solver: `wcsph`, weakly compressible SPH with the Tait equation (Eq. 12); `dfsph`, "
+                      "divergence-free SPH (Bender & Koschier 2017): the pressure that keeps the mixture at its "
+                      "rest density, solved for each step (see `incompressible`)."})
+      .object("incompressible", &SolverParams::incompressible, incompressible,
+              {.doc = "The solves of `pressure: dfsph`."})
       .choice("boundary", &SolverParams::boundary,
               {{"extrapolated", BoundaryMethod::Extrapolated}, {"mirrored", BoundaryMethod::Mirrored}},
               {.doc = "Wall model, boundary particles: `extrapolated`, the wall pressure extrapolated from the "
@@ -241,7 +294,8 @@ Object<Scene> buildSceneSchema() {
               {.doc = "Between keyframes: `linear` (the velocity jumps at each keyframe) or `smooth` (a C1 cubic, "
                       "Catmull-Rom, starting and ending at rest)."})
       .vector3("amplitude", &MotionSpec::amplitude, {.unit = "m", .doc = "Periodic: translation amplitude A."})
-      .number("frequency", &MotionSpec::frequency, {.unit = "Hz", .doc = "Periodic: frequency f of the translation.", .min = 0})
+      .number("frequency", &MotionSpec::frequency,
+              {.unit = "Hz", .doc = "Periodic: frequency f of the translation.", .min = 0})
       .vector3("axis", &MotionSpec::axis, {.doc = "Periodic: rotation axis through `pivot` (any length but zero)."})
       .number("angular_speed", &MotionSpec::angularSpeed,
               {.unit = "deg/s", .doc = "Periodic: angular speed of the rotation, right-handed about `axis`."})
@@ -257,9 +311,10 @@ Object<Scene> buildSceneSchema() {
   solid.vector3("min", &WallSpec::min, {.unit = "m", .doc = "Lower corner.", .required = true})
       .vector3("max", &WallSpec::max, {.unit = "m", .doc = "Upper corner.", .required = true})
       .integer("layers", &WallSpec::layers, {.doc = "Layers of boundary particles.", .min = 1, .max = 4});
-  const TextSpec motionDoc{.doc = "A prescribed rigid motion: the wall's particles move, and their velocity enters the "
-                                  "pressure and viscous terms, so the wall pushes and (with `wall_viscosity`) drags "
-                                  "fluid."};
+  const TextSpec motionDoc{.doc =
+                               "A prescribed rigid motion: the wall's particles move, and their velocity enters the "
+                               "pressure and viscous terms, so the wall pushes and (with `wall_viscosity`) drags "
+                               "fluid."};
   tank.object("motion", &WallSpec::motion, motion, motionDoc);
   solid.object("motion", &WallSpec::motion, motion, motionDoc);
 
@@ -285,7 +340,8 @@ Object<Scene> buildSceneSchema() {
       .number("radius", &EmitterSpec::radius, {.unit = "m", .doc = "Disc: radius.", .min = 0})
       .number("width", &EmitterSpec::width, {.unit = "m", .doc = "Rectangle: width.", .min = 0})
       .number("height", &EmitterSpec::height, {.unit = "m", .doc = "Rectangle: height, along `up`.", .min = 0})
-      .vector3("up", &EmitterSpec::up, {.doc = "Rectangle: the direction of its height (made perpendicular to `direction`)."})
+      .vector3("up", &EmitterSpec::up,
+               {.doc = "Rectangle: the direction of its height (made perpendicular to `direction`)."})
       .number("speed", &EmitterSpec::speed,
               {.unit = "m/s",
                .doc = "Speed U of the emitted fluid: the volume rate is the opening's area times U (layers of the "
@@ -294,7 +350,9 @@ Object<Scene> buildSceneSchema() {
                .minExclusive = true,
                .required = true})
       .numbers("fractions", &EmitterSpec::fractions,
-               {.doc = "Volume fraction of each phase of the emitted fluid; they sum to 1.", .min = 0, .max = 1,
+               {.doc = "Volume fraction of each phase of the emitted fluid; they sum to 1.",
+                .min = 0,
+                .max = 1,
                 .required = true})
       .number("start", &EmitterSpec::start, {.unit = "s", .doc = "When the emitter opens.", .min = 0})
       .number("end", &EmitterSpec::end, {.unit = "s", .doc = "When it closes (unset: never).", .min = 0});
@@ -326,14 +384,16 @@ Object<Scene> buildSceneSchema() {
   };
   Object<VelocityKeyframeSpec> velocityKey("a prescribed velocity at a time");
   velocityKey.number("time", &VelocityKeyframeSpec::time, {.unit = "s", .doc = "Time.", .required = true})
-      .vector3("velocity", &VelocityKeyframeSpec::velocity, {.unit = "m/s", .doc = "u at that time.", .required = true});
+      .vector3("velocity", &VelocityKeyframeSpec::velocity,
+               {.unit = "m/s", .doc = "u at that time.", .required = true});
   auto control = [&](const std::string& type, const std::string& title) {
     Object<ControlSpec> o(title);
     o.text("phase", &ControlSpec::phase, {.doc = "Name of the phase it acts on.", .required = true})
         .number("start", &ControlSpec::start, {.unit = "s", .doc = "When it starts acting.", .min = 0})
         .number("end", &ControlSpec::end, {.unit = "s", .doc = "When it stops (unset: never).", .min = 0})
-        .number("ramp", &ControlSpec::ramp,
-                {.unit = "s", .doc = "Fades in over this long after `start` and out before `end` (smoothstep).", .min = 0})
+        .number(
+            "ramp", &ControlSpec::ramp,
+            {.unit = "s", .doc = "Fades in over this long after `start` and out before `end` (smoothstep).", .min = 0})
         .number("release", &ControlSpec::release,
                 {.unit = "s", .doc = "Fades out over this long before `end` instead (unset: `ramp`).", .min = 0});
     if (type != "prescribed_velocity" && type != "control_particles")
@@ -368,15 +428,16 @@ Object<Scene> buildSceneSchema() {
                    .required = true})
           .number("k3", &ControlSpec::k3,
                   {.unit = "", .doc = "k3, added to the fake density rho_j.", .min = 0, .minExclusive = true})
-          .number("blend", &ControlSpec::blend,
-                  {.unit = "s", .doc = "Each target fades in (the one before out) over this long from its time.",
-                   .min = 0})
+          .number(
+              "blend", &ControlSpec::blend,
+              {.unit = "s", .doc = "Each target fades in (the one before out) over this long from its time.", .min = 0})
           .object("motion", &ControlSpec::motion, motion, {.doc = "Moves all the targets (rigidly)."});
     } else if (type == "pattern") {
       o.text("image", &ControlSpec::image,
              {.doc = "A PNG (converted to grey), relative to the scene file: c(x) is its grey level in [0, 1].",
               .required = true})
-          .vector3("origin", &ControlSpec::origin, {.unit = "m", .doc = "The image's lower left corner.", .required = true})
+          .vector3("origin", &ControlSpec::origin,
+                   {.unit = "m", .doc = "The image's lower left corner.", .required = true})
           .vector3("u_axis", &ControlSpec::uAxis, {.doc = "Along the image's width (any length but zero)."})
           .vector3("v_axis", &ControlSpec::vAxis,
                    {.doc = "Along its height, upwards in the image (not parallel to `u_axis`; made perpendicular)."})
@@ -395,17 +456,21 @@ Object<Scene> buildSceneSchema() {
                         "theirs)."});
     } else if (type == "filter") {
       o.number("drag", &ControlSpec::drag,
-               {.unit = "1/s", .doc = "k_f: the phase's velocity inside the filter relaxes to rest at this rate.",
-                .min = 0, .required = true})
+               {.unit = "1/s",
+                .doc = "k_f: the phase's velocity inside the filter relaxes to rest at this rate.",
+                .min = 0,
+                .required = true})
           .number("strength", &ControlSpec::strength,
                   {.unit = "m/s^2",
                    .doc = "k2 of the near field of control particles filling the filter (0: none).",
                    .min = 0})
-          .number("k3", &ControlSpec::k3,
-                  {.unit = "", .doc = "k3 of the near field.", .min = 0, .minExclusive = true})
+          .number("k3", &ControlSpec::k3, {.unit = "", .doc = "k3 of the near field.", .min = 0, .minExclusive = true})
           .number("spacing", &ControlSpec::spacing,
-                  {.unit = "m", .doc = "Spacing of the control particles filling the filter (unset: twice the "
-                                       "particle spacing).", .min = 0, .minExclusive = true});
+                  {.unit = "m",
+                   .doc = "Spacing of the control particles filling the filter (unset: twice the "
+                          "particle spacing).",
+                   .min = 0,
+                   .minExclusive = true});
     }
     return o;
   };
@@ -432,9 +497,10 @@ Object<Scene> buildSceneSchema() {
                .min = 0});
 
   Object<OutputSpec> output("what a run writes");
-  output.strings("formats", &OutputSpec::formats,
-                 {.doc = "Frame formats: `ply` (binary PLY) and `vtu` (VTK XML, with `frames.pvd` listing the frames "
-                         "for ParaView); `mixsph run --format` overrides the list."})
+  output
+      .strings("formats", &OutputSpec::formats,
+               {.doc = "Frame formats: `ply` (binary PLY) and `vtu` (VTK XML, with `frames.pvd` listing the frames "
+                       "for ParaView); `mixsph run --format` overrides the list."})
       .number("checkpoint_every", &OutputSpec::checkpointEvery,
               {.unit = "s",
                .doc = "Simulated time between checkpoints: the whole state, written to `checkpoints/` of the run "
@@ -460,16 +526,17 @@ Object<Scene> buildSceneSchema() {
                   {.doc = "Fluid regions: boxes, fitted to the walls they touch, or shapes, filled with the lattice "
                           "points inside them (and inside the domain) but for those closer than 0.9 spacings to a wall "
                           "particle. May be empty where emitters bring the fluid."})
-      .taggedList("walls", &Scene::walls, &WallSpec::type,
-                  {{"tank", tank},
-                   {"solid_box", solid},
-                   {"sphere", wallShape("sphere", "a spherical wall")},
-                   {"cylinder", wallShape("cylinder", "a cylindrical wall with flat ends")},
-                   {"revolution", wallShape("revolution", "a wall of revolution: a glass, a funnel")},
-                   {"mesh", wallShape("mesh", "a wall given by a closed triangle mesh (OBJ)")}},
-                  {.doc = "Walls sampled with boundary particles: boxes on the lattice, shapes with `layers` layers "
-                          "of samples spread evenly over their surfaces, no hole wider than the spacing "
-                          "(geometry/shell_sampling.hpp). The preview renderer draws boxes as outlines and shapes as glass."})
+      .taggedList(
+          "walls", &Scene::walls, &WallSpec::type,
+          {{"tank", tank},
+           {"solid_box", solid},
+           {"sphere", wallShape("sphere", "a spherical wall")},
+           {"cylinder", wallShape("cylinder", "a cylindrical wall with flat ends")},
+           {"revolution", wallShape("revolution", "a wall of revolution: a glass, a funnel")},
+           {"mesh", wallShape("mesh", "a wall given by a closed triangle mesh (OBJ)")}},
+          {.doc = "Walls sampled with boundary particles: boxes on the lattice, shapes with `layers` layers "
+                  "of samples spread evenly over their surfaces, no hole wider than the spacing "
+                  "(geometry/shell_sampling.hpp). The preview renderer draws boxes as outlines and shapes as glass."})
       .list("emitters", &Scene::emitters, emitter,
             {.doc = "Openings that pour fluid in; stats.csv counts the particles `emitted`, and the volume "
                     "accounting adds their volume."})

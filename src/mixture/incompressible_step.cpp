@@ -1,0 +1,306 @@
+// The incompressible pressure of model.pressure = "dfsph": Bender & Koschier's divergence-free
+// SPH on the mixture (mixture/pressure_solve.hpp has the notation). In a step:
+//   1. after the neighbour search and the density ratio r_i: b_i, the walls' G_i and c_i, A_i;
+//   2. the divergence-free solve: an impulse q (Pa s) that makes the velocities of the last step
+//      divergence-free where the fluid is at its rest density, applied to every phase by its
+//      own density (u_k += f(q) / rho_k, Eq. 15's pressure term as an impulse);
+//   3. the viscous forces (Eq. 14 and the walls') at those velocities;
+//   4. the constant-density solve: the pressure p (Pa) with which the velocity of the step,
+//      v = u + dt (b (f_v + f(p)) + g), carries every particle to its rest density;
+//   5. the phase velocities from f = f_v + f(p) (Eq. 15, 16) as with WCSPH, then advection.
+// Both solves are relaxed Jacobi that only add pressure where the fluid would be compressed
+// (Bender & Koschier's form), starting from a share (warm_start, 0.8) of the last step's
+// solution. Where a step leaves the fluid slightly expanded, its pressure then falls by a fifth
+// per step instead of to zero at once: a Jacobi that lets the pressure drop to zero wherever the
+// fluid is not compressed (a projected Jacobi) drops a column at rest into free fall whenever a
+// step leaves it 0.1 % expanded, and the column then bounces on its incompressibility at 0.05 to
+// 0.1 m/s (the tank of walls.cpp at dt = 1 ms: its mean pressure swinging between 0 and 5 times
+// the hydrostatic one; with this form it keeps the hydrostatic profile within 6 % and its mean
+// vertical velocity below 1 mm/s).
+// The drag of Eq. 16 is not in the prediction; it keeps the phases' momentum, and the
+// divergence solve of the next step takes up what it changes of u.
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "mixture/mixture_solver.hpp"
+#include "mixture/pair_forces.hpp"
+#include "mixture/pressure_solve.hpp"
+
+namespace mixsph {
+
+namespace {
+
+// The divergence solve acts where the fluid is at least this close to its rest density: spray
+// closes in until the density solve takes over.
+constexpr Real kDivergenceDensity = Real(0.95);
+
+// The relaxed Jacobi of both solves. evaluate() applies the current pressures (forces, predicted
+// velocities, their divergence); residual(i) is then particle i's compression still to remove (>= 0),
+// and update(i, r) adds the pressure that removes a share of it. The loop stops after an evaluation
+// whose mean residual is within the tolerance, so that the pressures and the forces they give are
+// those of that evaluation, but not before one update: the tolerance is on the mean, and a
+// warm-started pressure left alone where a few particles are compressed decays by warm_start
+// every step (transport_small.json blew up at 0.48 s when the first evaluation could end the
+// solve). Returns the evaluations and the last mean.
+template <class Evaluate, class Residual, class Update>
+std::pair<int, double> relaxedJacobi(const ExecutionPolicy& policy, BlockReduction<double>& sum, Index n,
+                                     int maxIterations, double tolerance, Evaluate&& evaluate, Residual&& residual,
+                                     Update&& update) {
+  int it = 0;
+  double error = 0;
+  while (true) {
+    evaluate();
+    ++it;
+    error = sum.reduce(
+                policy, n, 0.0,
+                [&](Index begin, Index end) {
+                  double s = 0;
+                  for (Index i = begin; i < end; ++i) s += residual(i);
+                  return s;
+                },
+                [](double a, double b) { return a + b; }) /
+            double(std::max<Index>(n, 1));
+    if ((error <= tolerance && it >= 2) || it >= maxIterations) return {it, error};
+    forEachParticle(policy, n, [&](Index i) { update(i, residual(i)); });
+  }
+}
+
+}  // namespace
+
+// What both solves read and write: the spans, and f(pressure) of the fluid and the walls into f.
+struct MixtureSolver::SolveContext {
+  const MixtureSolver& solver;
+  ConstVec3ArrayView x;
+  std::span<const Real> rho, rhoM, b, A, wallFlux;
+  std::span<const Vec3> wallGrad;
+  std::span<Vec3> f, v;
+  std::span<Real> div;  // alphaNext, free until the transport
+  Index n;
+  BoundaryModel::ForceInputs walls;
+
+  SolveContext(MixtureSolver& s, std::span<const Real> pressure, const Vec3& gravity)
+      : solver(s),
+        x(std::as_const(s.store_).get(s.fields_.x)),
+        rho(std::as_const(s.store_).get(s.fields_.rho)),
+        rhoM(std::as_const(s.store_).get(s.fields_.rhoM)),
+        b(std::as_const(s.store_).get(s.fields_.invRho)),
+        A(std::as_const(s.store_).get(s.fields_.diagonal)),
+        wallFlux(std::as_const(s.store_).get(s.fields_.wallFlux)),
+        wallGrad(std::as_const(s.store_).get(s.fields_.wallGrad)),
+        f(s.store_.get(s.fields_.f)),
+        v(s.store_.get(s.fields_.v)),
+        div(s.store_.get(s.fields_.alphaNext).first(std::size_t(s.store_.size()))),
+        n(s.store_.size()),
+        walls{x,
+              std::as_const(s.store_).get(s.fields_.u),
+              rho,
+              pressure,
+              rhoM,
+              &s.neighbors_,
+              0,
+              0,
+              Real(s.params_.epsilon) * s.kernel_.supportRadius() * s.kernel_.supportRadius(),
+              gravity} {}
+
+  void force() const {
+    computePressureForce(solver.policy_, solver.kernel_, Real(solver.params_.restVolume()), solver.neighbors_, x, rho,
+                         rhoM, walls.p, f);
+    solver.walls_->addForces(solver.policy_, solver.kernel_, walls, f);
+  }
+  void divergence() const {
+    computeVelocityDivergence(solver.policy_, solver.kernel_, Real(solver.params_.restVolume()), solver.neighbors_, x,
+                              v, wallGrad, wallFlux, div);
+  }
+};
+
+void MixtureSolver::addIncompressibleFields() {
+  fields_.pSolve = store_.add<Real>("pSolve");
+  fields_.qSolve = store_.add<Real>("qSolve");
+  fields_.invRho = store_.add<Real>("invRho", 1, FieldRole::Scratch);
+  fields_.diagonal = store_.add<Real>("diagonal", 1, FieldRole::Scratch);
+  fields_.fv = store_.add<Vec3>("fv", 1, FieldRole::Scratch);
+  fields_.v = store_.add<Vec3>("v", 1, FieldRole::Scratch);
+  fields_.wallGrad = store_.add<Vec3>("wallGrad", 1, FieldRole::Scratch);
+  fields_.wallFlux = store_.add<Real>("wallFlux", 1, FieldRole::Scratch);
+  // The floor of A_i: half of b_i V0^2 sum_j |grad W_ij|^2 over a full cubic lattice of the
+  // spacing. A droplet that barely touches the fluid has A_i -> 0, and its exact diagonal would give
+  // it a pressure of order 1 / A_i that kicks it off. (transport_small.json, 1.6 to 2.5 s: a floor
+  // of a tenth left 5 to 7 particles faster than 1.5 m/s as the tank settled, half 0 to 3.)
+  const double s = params_.spacing, h = params_.supportRadius(), V0 = params_.restVolume();
+  const int n = int(std::ceil(h / s));
+  double sum = 0;
+  for (int a = -n; a <= n; ++a)
+    for (int b = -n; b <= n; ++b)
+      for (int c = -n; c <= n; ++c) {
+        const Vec3 x_ij(Real(a * s), Real(b * s), Real(c * s));
+        const double g = kernel_.gradFactor(norm(x_ij));
+        sum += g * g * double(squaredNorm(x_ij));
+      }
+  jacobiFloor_ = 0.5 * V0 * V0 * sum;
+}
+
+int MixtureSolver::substepCount(double rest) const {
+  const IncompressibleParams& ip = params_.incompressible;
+  const Index K = phases_.count(), n = store_.size();
+  const auto u = store_.get(fields_.u);
+  const auto uk = store_.get(fields_.uk);
+  const auto alpha = store_.get(fields_.alpha);
+  const Real threshold = Real(params_.phaseThreshold);
+  // The largest 1 / dt each particle allows: its speed over cfl s, its phases' drift over drift_cfl s.
+  const double s = params_.spacing;
+  const double mix = 1 / (ip.cfl * s), drift = 1 / (ip.driftCfl * s);
+  const double rate = errorSum_.reduce(
+      policy_, n, 0.0,
+      [&](Index begin, Index end) {
+        double r = 0;
+        for (Index i = begin; i < end; ++i) {
+          r = std::max(r, double(norm(u[i])) * mix);
+          for (Index k = 0; k < K; ++k)
+            if (alpha[std::size_t(i) * K + k] >= threshold)
+              r = std::max(r, double(norm(uk[std::size_t(i) * K + k] - u[i])) * drift);
+        }
+        return r;
+      },
+      [](double a, double b) { return std::max(a, b); });
+  // Explicit viscosity: stable below 0.5 h^2 / eta (measured), kept at half that.
+  const double h = params_.supportRadius(), eta = std::max(params_.viscosity, params_.wallViscosity);
+  const double viscous = eta > 0 ? eta / (0.25 * h * h) : 0;
+  const double parts = std::ceil(rest * std::max(rate, viscous) * (1 - 1e-12));
+  return int(std::clamp(parts, 1.0, double(ip.maxSubsteps)));
+}
+
+void MixtureSolver::prepareSolves() {
+  const Index K = phases_.count();
+  const auto alpha = std::as_const(store_).get(fields_.alpha);
+  const auto rho = std::as_const(store_).get(fields_.rho);
+  const auto b = store_.get(fields_.invRho);
+  const std::span<const Real> rhoK = phases_.restDensities();
+  const bool dynamic = params_.model == MixtureModel::Dynamic;
+  forEachParticle(policy_, store_.size(), [&](Index i) {
+    if (!dynamic) {
+      b[i] = Real(1) / rho[i];
+      return;
+    }
+    Real sum = 0;
+    for (Index k = 0; k < K; ++k) sum += alpha[std::size_t(i) * K + k] / rhoK[k];
+    b[i] = sum;
+  });
+  const FieldStore& s = store_;
+  walls_->velocityGradients(policy_, kernel_, s.get(fields_.x), store_.get(fields_.wallGrad),
+                            store_.get(fields_.wallFlux));
+  const auto A = store_.get(fields_.diagonal);
+  computeSolveDiagonal(policy_, kernel_, Real(params_.restVolume()), neighbors_, s.get(fields_.x), rho,
+                       s.get(fields_.rhoM), s.get(fields_.invRho), s.get(fields_.wallGrad), A);
+  const Real floor = Real(jacobiFloor_);
+  forEachParticle(policy_, store_.size(), [&](Index i) { A[i] = std::max(A[i], floor * b[i]); });
+  const auto rhoM = s.get(fields_.rhoM);
+  const double compression = errorSum_.reduce(
+                                 policy_, store_.size(), 0.0,
+                                 [&](Index begin, Index end) {
+                                   double sum = 0;
+                                   for (Index i = begin; i < end; ++i)
+                                     sum += std::max(Real(0), rho[i] / rhoM[i] - Real(1));
+                                   return sum;
+                                 },
+                                 [](double a, double c) { return a + c; }) /
+                             double(std::max<Index>(store_.size(), 1));
+  pressureReport_.compression = compression;
+  pressureReport_.compressionSum += compression;
+  ++pressureReport_.parts;
+}
+
+void MixtureSolver::solveDivergence() {
+  const IncompressibleParams& ip = params_.incompressible;
+  const Real dt = Real(dt_), omega = Real(ip.relaxation);
+  const auto u = store_.get(fields_.u);
+  const auto uk = store_.get(fields_.uk);
+  const auto q = store_.get(fields_.qSolve);
+  const SolveContext c(*this, q, Vec3{});
+  const auto rho = c.rho, rhoM = c.rhoM, b = c.b, A = c.A;
+  const auto f = c.f, v = c.v;
+  const auto div = c.div;
+  const Index n = c.n;
+  const auto active = [&](Index i) { return rho[i] >= kDivergenceDensity * rhoM[i]; };
+  // q is an impulse, p dt: it scales with the step.
+  const Real gamma = Real(ip.warmStart * dt_ / dtLast_);
+  forEachParticle(policy_, n, [&](Index i) { q[i] = active(i) ? gamma * q[i] : Real(0); });
+  // div_i dt, the compression the velocities would bring in a step, where the solve acts.
+  const auto [it, error] = relaxedJacobi(
+      policy_, errorSum_, n, ip.maxIterations, ip.divergenceTolerance,
+      [&] {
+        c.force();
+        forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + f[i] * b[i]; });
+        c.divergence();
+      },
+      [&](Index i) { return active(i) ? std::max(Real(0), div[i]) * dt : Real(0); },
+      [&](Index i, Real r) { q[i] += omega * r / (dt * A[i]); });
+  const Index K = phases_.count();
+  const std::span<const Real> rhoK = phases_.restDensities();
+  const bool dynamic = params_.model == MixtureModel::Dynamic;
+  forEachParticle(policy_, n, [&](Index i) {
+    Vec3* w = &uk[std::size_t(i) * K];
+    if (dynamic)
+      for (Index k = 0; k < K; ++k) w[k] += f[i] / rhoK[k];
+    else
+      for (Index k = 0; k < K; ++k) w[k] += f[i] * b[i];
+    u[i] += f[i] * b[i];
+  });
+  pressureReport_.divergenceIterations = it;
+  pressureReport_.divergenceIterationsTotal += std::uint64_t(it);
+  pressureReport_.divergenceError = error;
+}
+
+void MixtureSolver::computeViscousForces() {
+  const FieldStore& s = store_;
+  const Real h = kernel_.supportRadius();
+  const Real epsH2 = Real(params_.epsilon) * h * h;
+  const auto p = store_.get(fields_.p);
+  forEachParticle(policy_, store_.size(), [&](Index i) { p[i] = 0; });
+  PairForceParams c{Real(params_.viscosity), epsH2, Real(params_.restVolume())};
+  const auto fv = store_.get(fields_.fv);
+  computePairForces(policy_, kernel_, c, neighbors_, s.get(fields_.x), s.get(fields_.u), s.get(fields_.rho), p,
+                    s.get(fields_.rhoM), fv);
+  BoundaryModel::ForceInputs in{
+      s.get(fields_.x), s.get(fields_.u),        s.get(fields_.rho),          p,     s.get(fields_.rhoM),
+      &neighbors_,      Real(params_.viscosity), Real(params_.wallViscosity), epsH2, Vec3{}};
+  walls_->addForces(policy_, kernel_, in, fv);
+}
+
+void MixtureSolver::solveDensity() {
+  const IncompressibleParams& ip = params_.incompressible;
+  const Real dt = Real(dt_), omega = Real(ip.relaxation);
+  const Vec3 g(params_.gravity);
+  const auto u = std::as_const(store_).get(fields_.u);
+  const auto fv = std::as_const(store_).get(fields_.fv);
+  const auto p = store_.get(fields_.pSolve);
+  const SolveContext c(*this, p, g);
+  const auto rho = c.rho, rhoM = c.rhoM, b = c.b, A = c.A;
+  const auto f = c.f, v = c.v;
+  const auto div = c.div;
+  const Index n = c.n;
+  const Real invDt2 = Real(1) / (dt * dt);
+  const Real gamma = Real(ip.warmStart);
+  forEachParticle(policy_, n, [&](Index i) { p[i] *= gamma; });
+  // rho / rho_m after the step, as far as it exceeds 1.
+  const auto [it, error] = relaxedJacobi(
+      policy_, errorSum_, n, ip.maxIterations, ip.densityTolerance,
+      [&] {
+        c.force();
+        forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + ((fv[i] + f[i]) * b[i] + g) * dt; });
+        c.divergence();
+      },
+      [&](Index i) { return std::max(Real(0), rho[i] / rhoM[i] + dt * div[i] - Real(1)); },
+      [&](Index i, Real r) { p[i] += omega * r * invDt2 / A[i]; });
+  const auto pOut = store_.get(fields_.p);
+  forEachParticle(policy_, n, [&](Index i) {
+    f[i] += fv[i];
+    pOut[i] = p[i];
+  });
+  pressureReport_.densityIterations = it;
+  pressureReport_.densityIterationsTotal += std::uint64_t(it);
+  pressureReport_.densityError = error;
+}
+
+}  // namespace mixsph

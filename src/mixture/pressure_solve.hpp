@@ -1,0 +1,48 @@
+#pragma once
+// The pair loops of the incompressible pressure solves (model.pressure = "dfsph"): the
+// divergence-free and constant-density solves of Bender & Koschier (2015, 2017), on the
+// mixture. MixtureSolver::solveDivergence and solveDensity (mixture/incompressible_step.cpp)
+// iterate them; the notation is theirs:
+//
+//   r_i      density ratio rho_i / rho_m,i (Eq. 11 divided by the mixture's rest density), walls
+//            included;
+//   div_i    its rate, Dr_i/Dt = V0 sum_j (v_i - v_j) . grad W_ij + sum_b V_b (v_i - v_b) . grad W_ib;
+//   f_i(p)   the pressure force per unit volume of Eq. 13, - sum_j V_j (p_i + p_j) grad W_ij, and
+//            the walls' share (BoundaryModel::addForces);
+//   b_i      the inverse density by which f accelerates the mixture: phase k moves by f / rho_k
+//            (Eq. 15), so the mixture velocity u = sum_k alpha_k u_k by f sum_k alpha_k / rho_k
+//            (the dynamic model), or by f / rho_i (the equilibrium model, one fluid).
+//
+// A pressure p_i alone changes div_i by -dt p_i A_i, with the diagonal
+//   A_i = b_i (V0 sum_j grad W_ij + G_i) . (sum_j V_j grad W_ij + 2 G_i) + (V0 V_i) sum_j b_j |grad W_ij|^2,
+// G_i = sum_b V_b grad W_ib (a wall pushes with about twice the particle's own pressure, as
+// mirrored). Relaxed Jacobi divides each particle's residual by it (Ihmsen et al. 2014).
+
+#include <span>
+
+#include "core/parallel.hpp"
+#include "core/vec3_array.hpp"
+#include "kernels/cubic_spline.hpp"
+#include "neighbors/neighbor_list.hpp"
+
+namespace mixsph {
+
+// A_i of the header. `volume` is V_j = V0 rho_m,j / rho_j read as rho_m and rho; `wallGrad` is
+// G_i.
+void computeSolveDiagonal(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, Real V0,
+                          const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Real> rho,
+                          std::span<const Real> rhoM, std::span<const Real> b, std::span<const Vec3> wallGrad,
+                          std::span<Real> diagonal);
+
+// The fluid's share of f_i(p) (Eq. 13 without the walls).
+void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, Real V0,
+                          const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Real> rho,
+                          std::span<const Real> rhoM, std::span<const Real> p, std::span<Vec3> f);
+
+// div_i of the velocities v, fluid and walls: the walls' share is v_i . G_i - c_i with
+// c_i = sum_b V_b v_b . grad W_ib (BoundaryModel::addVelocityGradients).
+void computeVelocityDivergence(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, Real V0,
+                               const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Vec3> v,
+                               std::span<const Vec3> wallGrad, std::span<const Real> wallFlux, std::span<Real> div);
+
+}  // namespace mixsph

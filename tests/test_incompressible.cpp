@@ -1,0 +1,160 @@
+// The incompressible pressure solves (model.pressure = "dfsph", mixture/incompressible_step.cpp)
+// against the analytic checks WCSPH passes and the dam break's density and volume errors (the
+// tank at rest is in test_walls.cpp, with WCSPH's).
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "experiments/validation.hpp"
+#include "test_support.hpp"
+
+namespace mixsph {
+namespace {
+
+// DFSPH with a largest step of 1 ms (ten times the columns' WCSPH step) for the columns of the
+// validation experiments, which give time.step.
+const std::vector<std::string> kDfsph{"model.pressure=dfsph", "time.step=0.001"};
+
+// The pressure of a column follows its weight once the density solve is converged to 1e-5: at
+// the default 1e-4 the solve stops where the mean compression is small enough, and in this
+// narrow column (four particles between the walls' supports) the pressure at the floor then
+// read 0.55 to 0.8 of rho g H while the fluid stayed at rest (docs/performance.md, DFSPH).
+const std::vector<std::string> kConverged{"model.pressure=dfsph", "time.step=0.001",
+                                          "model.incompressible.density_tolerance=1e-5"};
+
+TEST(Incompressible, OneLayerPressureFollowsTheWeightAndFractionsStay) {
+  const Hydrostatic r = measureHydrostatic(false, true, {}, kConverged);
+  RecordProperty("max_relative_error", std::to_string(r.maxRelativeError));
+  EXPECT_LT(r.maxRelativeError, 0.05);
+  EXPECT_LT(r.maxAlphaChange, 1e-6);
+  EXPECT_LT(std::abs(r.meanDensityError), 0.01);
+}
+
+TEST(Incompressible, TwoLayersPressureFollowsTheWeightAndFractionsStay) {
+  const Hydrostatic r = measureHydrostatic(true, true, {}, kConverged);
+  RecordProperty("max_relative_error", std::to_string(r.maxRelativeError));
+  EXPECT_LT(r.maxRelativeError, 0.05);
+  EXPECT_LT(r.maxAlphaChange, 1e-6);
+}
+
+TEST(Incompressible, ThreePhasesReachTheirTerminalDrift) {
+  const TerminalDrift r = measureTerminalDrift(DragIntegration::Implicit, true, {}, MixtureModel::Dynamic, kDfsph);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_NEAR(r.measured[k] / r.expected[k], 1.0, 0.05) << "phase " << k;
+}
+
+TEST(Incompressible, SlipDecaysAtTheAnalyticRateAndMomentumIsKept) {
+  // The free cube of WCSPH's check at its step: the drag's factor per step is the measure.
+  const DragRelaxation r =
+      measureDragRelaxation(DragIntegration::Explicit, true, {}, {"model.pressure=dfsph", "time.step=1e-4"});
+  EXPECT_NEAR(r.fittedRate / r.analyticRate, 1.0, 0.05);
+  EXPECT_NEAR(r.measuredStepFactor, r.stepFactor, 1e-4 * (1 - r.stepFactor) + 1e-6);
+  EXPECT_LT(r.maxMomentumError, 2e-6);
+}
+
+struct DamBreak {
+  double meanCompression = 0, maxVolumeError = 0;
+  std::uint64_t parts = 0;
+};
+
+// transport_small.json's first `end` seconds under DFSPH with a largest step of 2 ms: the mean
+// compression, mean max(0, rho / rho_m - 1) over the particles and the steps, and the largest
+// volume error of a phase.
+DamBreak runDamBreak(double end, ExecutionPolicy policy = {}) {
+  Simulation sim(test::sceneFile("scenes/transport_small.json", {"model.pressure=dfsph", "time.cfl=null",
+                                                                 "time.step=0.002", "time.end=" + std::to_string(end)}),
+                 "transport_small", policy);
+  MixtureSolver& s = sim.solver();
+  DamBreak r;
+  double sum = 0;
+  std::uint64_t samples = 0;
+  std::vector<double> v0(s.phases().count(), 0.0);
+  const auto volumes = [&](std::vector<double>& v) {
+    const auto alpha = s.store().get(s.fields().alpha);
+    std::fill(v.begin(), v.end(), 0.0);
+    for (Index i = 0; i < s.particleCount(); ++i)
+      for (Index k = 0; k < s.phases().count(); ++k) v[k] += alpha[std::size_t(i) * s.phases().count() + k];
+  };
+  volumes(v0);
+  std::vector<double> v(v0.size());
+  while (s.time() < end - 1e-9) {
+    s.step();
+    r.parts += std::uint64_t(s.lastPressure().substeps);
+    const auto rho = s.store().get(s.fields().rho);
+    const auto rhoM = s.store().get(s.fields().rhoM);
+    for (Index i = 0; i < s.particleCount(); ++i) sum += std::max(0.0, double(rho[i] / rhoM[i]) - 1);
+    samples += std::uint64_t(s.particleCount());
+    volumes(v);
+    for (std::size_t k = 0; k < v.size(); ++k)
+      r.maxVolumeError = std::max(r.maxVolumeError, std::abs(v[k] / v0[k] - 1));
+  }
+  r.meanCompression = sum / double(samples);
+  return r;
+}
+
+TEST(Incompressible, TheDamBreakKeepsItsDensityAndEveryPhaseItsVolume) {
+  const DamBreak r = runDamBreak(0.6);
+  RecordProperty("mean_compression", std::to_string(r.meanCompression));
+  RecordProperty("max_volume_error", std::to_string(r.maxVolumeError));
+  RecordProperty("parts", std::to_string(r.parts));
+  EXPECT_LT(r.meanCompression, 1e-3);  // the issue's 0.1 %
+  EXPECT_LT(r.maxVolumeError, 1e-4);
+  // WCSPH's acoustic step is 0.18 ms here (3,300 steps in 0.6 s); the velocities allow fewer parts.
+  EXPECT_LT(r.parts, 1500u);
+}
+
+TEST(Incompressible, TheRunIsTheSameWhateverTheThreadCount) {
+  auto state = [](int threads) {
+    Simulation sim(test::sceneFile("scenes/transport_small.json",
+                                   {"model.pressure=dfsph", "time.cfl=null", "time.step=0.002", "time.end=0.1"}),
+                   "transport_small", ExecutionPolicy{threads});
+    MixtureSolver& s = sim.solver();
+    for (int n = 0; n < 20; ++n) s.step();
+    const auto x = s.store().get(s.fields().x);
+    const auto p = s.store().get(s.fields().p);
+    std::vector<float> out;
+    for (Index i = 0; i < s.particleCount(); ++i) out.insert(out.end(), {x.x[i], x.y[i], x.z[i], p[i]});
+    return out;
+  };
+  EXPECT_EQ(state(1), state(2));
+}
+
+TEST(Incompressible, ARunResumedFromItsStateGoesOnBitForBit) {
+  // The solves start from the last step's pressures, scaled by the last part's step: both are
+  // part of the state.
+  const std::vector<std::string> set{"model.pressure=dfsph", "time.cfl=null", "time.step=0.002", "time.end=0.5"};
+  Simulation a(test::sceneFile("scenes/transport_small.json", set), "transport_small");
+  Simulation b(test::sceneFile("scenes/transport_small.json", set), "transport_small");
+  // 0.3 s: in the splash, where a step is taken in two or three parts.
+  for (int n = 0; n < 150; ++n) a.solver().step();
+  ASSERT_GT(a.solver().lastPressure().substeps, 1);
+  ByteWriter out;
+  a.solver().saveState(out);
+  ByteReader in(out.bytes());
+  b.solver().loadState(in);
+  for (int n = 0; n < 10; ++n) {
+    a.solver().step();
+    b.solver().step();
+  }
+  const auto xa = a.solver().store().get(a.solver().fields().x);
+  const auto xb = b.solver().store().get(b.solver().fields().x);
+  ASSERT_EQ(a.solver().particleCount(), b.solver().particleCount());
+  for (Index i = 0; i < a.solver().particleCount(); ++i) ASSERT_EQ(xa[i], xb[i]) << "particle " << i;
+}
+
+TEST(Incompressible, TheAcousticStepIsRefused) {
+  const std::string message = test::inputErrorOf(R"({
+    "name": "s",
+    "phases": [ {"name": "a", "density": 1000}, {"name": "b", "density": 500} ],
+    "particles": {"spacing": 0.02},
+    "time": {"cfl": 0.9, "end": 0.1},
+    "model": {"pressure": "dfsph"},
+    "domain": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.2]},
+    "fluid": [ {"type": "box", "min": [0, 0, 0], "max": [0.1, 0.1, 0.1], "fractions": [1, 0]} ]
+  })");
+  EXPECT_NE(message.find("time.cfl"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace mixsph
