@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "experiments/validation.hpp"
 #include "test_support.hpp"
@@ -41,7 +42,10 @@ TEST(Incompressible, TwoLayersPressureFollowsTheWeightAndFractionsStay) {
 
 TEST(Incompressible, ThreePhasesReachTheirTerminalDrift) {
   const TerminalDrift r = measureTerminalDrift(DragIntegration::Implicit, true, {}, MixtureModel::Dynamic, kDfsph);
-  for (std::size_t k = 0; k < 3; ++k) EXPECT_NEAR(r.measured[k] / r.expected[k], 1.0, 0.05) << "phase " << k;
+  for (std::size_t k = 0; k < 3; ++k) {
+    RecordProperty("measured_over_expected_" + std::to_string(k), std::to_string(r.measured[k] / r.expected[k]));
+    EXPECT_NEAR(r.measured[k] / r.expected[k], 1.0, 0.05) << "phase " << k;
+  }
 }
 
 TEST(Incompressible, SlipDecaysAtTheAnalyticRateAndMomentumIsKept) {
@@ -96,7 +100,9 @@ DamBreak runDamBreak(double end, ExecutionPolicy policy = {}) {
 TEST(Incompressible, TheDamBreakKeepsItsDensityAndEveryPhaseItsVolume) {
   const DamBreak r = runDamBreak(0.6);
   RecordProperty("mean_compression", std::to_string(r.meanCompression));
-  RecordProperty("max_volume_error", std::to_string(r.maxVolumeError));
+  std::ostringstream volume;
+  volume << r.maxVolumeError;
+  RecordProperty("max_volume_error", volume.str());
   RecordProperty("parts", std::to_string(r.parts));
   EXPECT_LT(r.meanCompression, 1e-3);  // the 0.1 %
   EXPECT_LT(r.maxVolumeError, 1e-4);

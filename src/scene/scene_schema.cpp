@@ -218,7 +218,11 @@ Object<Scene> buildSceneSchema() {
 
   Object<TimeSpec> time("time stepping and output rate");
   time.number("step", &TimeSpec::step,
-              {.unit = "s", .doc = "Time step dt. Give this or `cfl`, not both.", .min = 0, .minExclusive = true})
+              {.unit = "s",
+               .doc = "Time step dt. Give this or `cfl`, not both. With `model.pressure: dfsph` the largest step (0.002 "
+                      "if not given), which the solver takes in parts as the velocities need.",
+               .min = 0,
+               .minExclusive = true})
       .number("cfl", &TimeSpec::cfl,
               {.unit = "",
                .doc = "c_CFL with dt = c_CFL h / c_s. Used when `step` is unset; 0.9 if neither is given (the "
