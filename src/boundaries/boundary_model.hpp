@@ -48,6 +48,9 @@ class BoundaryModel {
     Real wallFriction = 0;  // eta_w on the whole relative velocity (no slip); 0: frictionless walls
     Real epsH2 = 0;
     Vec3 gravity{};
+    // Whether p_b carries the body force of a moving wall's acceleration (-a_b) with gravity: not for
+    // a pressure impulse (Pa s) or a force without pressure (DFSPH's divergence solve and viscous force).
+    bool wallAcceleration = true;
   };
   virtual void addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
                          std::span<Vec3> f) const = 0;

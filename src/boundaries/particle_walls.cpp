@@ -145,7 +145,8 @@ void ParticleWalls::addForcesWith(const WallSampleView& walls, const NeighborLis
       // Eq. 13 against the sample, per unit volume of i: - V_b (p_i + p_b) grad W_ib, with p_b
       // carried from the base along the wall's momentum balance rho (g - a_b).
       Vec3 gb = in.gravity;
-      if constexpr (Moving) gb -= ab[b];
+      if constexpr (Moving)
+        if (in.wallAcceleration) gb -= ab[b];
       const Real pb = std::max(Real(0), pBase + rhoi * dot(gb, xb[b] - xBase));
       Real s = -Vb[b] * (pi + pb);
       // Eq. 14 against the sample with rho_j = rho_i and m_j = rho_m,i V_b, times rho_i for

@@ -185,6 +185,8 @@ DragRelaxation measureDragRelaxation(DragIntegration integration, bool quick, Ex
   double previous = slip0, factorSum = 0, previousMomentum = 0;
   for (int step = 1; step <= steps; ++step) {
     s.step();
+    ++r.steps;
+    r.parts += std::uint64_t(s.lastPressure().substeps);
     const double w = slip();
     factorSum += w / previous;
     previous = w;

@@ -40,6 +40,7 @@ struct DragRelaxation {
   // and the largest in one step. Drag conserves it exactly; what remains is the round-off of
   // single-precision velocities (about 1e-8 per step, the same for every particle).
   double maxMomentumError = 0, maxStepMomentumError = 0;
+  std::uint64_t steps = 0, parts = 0;  // steps taken, and the parts DFSPH took them in
   Table history;  // time, slip, analytic slip, momentum
 };
 DragRelaxation measureDragRelaxation(DragIntegration integration, bool quick, ExecutionPolicy policy = {},

@@ -15,10 +15,11 @@
 // fluid is not compressed (a projected Jacobi) drops a column at rest into free fall whenever a
 // step leaves it 0.1 % expanded, and the column then bounces on its incompressibility at 0.05 to
 // 0.1 m/s (the tank of walls.cpp at dt = 1 ms: its mean pressure swinging between 0 and 5 times
-// the hydrostatic one; with this form it keeps the hydrostatic profile within 6 % and its mean
-// vertical velocity below 1 mm/s).
-// The drag of Eq. 16 is not in the prediction; it keeps the phases' momentum, and the
-// divergence solve of the next step takes up what it changes of u.
+// the hydrostatic one; with this form it keeps the hydrostatic profile at the floor and at
+// mid-depth within 7 % and its mean vertical velocity below 1 mm/s).
+// The drag of Eq. 16 and the controls' accelerations (section 5) are not in the prediction: the
+// drag keeps the phases' momentum, and the divergence solve of the next step takes up what they
+// change of u.
 
 #include <algorithm>
 #include <cmath>
@@ -80,7 +81,9 @@ struct MixtureSolver::SolveContext {
   Index n;
   BoundaryModel::ForceInputs walls;
 
-  SolveContext(MixtureSolver& s, std::span<const Real> pressure, const Vec3& gravity)
+  // gravity: what the walls' pressure carries from the fluid to the samples (the density solve's
+  // g; none for the divergence solve's impulse, which carries no moving wall's acceleration either).
+  SolveContext(MixtureSolver& s, std::span<const Real> pressure, const Vec3& gravity, bool impulse)
       : solver(s),
         x(std::as_const(s.store_).get(s.fields_.x)),
         rho(std::as_const(s.store_).get(s.fields_.rho)),
@@ -102,7 +105,8 @@ struct MixtureSolver::SolveContext {
               0,
               0,
               Real(s.params_.epsilon) * s.kernel_.supportRadius() * s.kernel_.supportRadius(),
-              gravity} {}
+              gravity,
+              !impulse} {}
 
   void force() const {
     computePressureForce(solver.policy_, solver.kernel_, Real(solver.params_.restVolume()), solver.neighbors_, x, rho,
@@ -217,7 +221,7 @@ void MixtureSolver::solveDivergence() {
   const auto u = store_.get(fields_.u);
   const auto uk = store_.get(fields_.uk);
   const auto q = store_.get(fields_.qSolve);
-  const SolveContext c(*this, q, Vec3{});
+  const SolveContext c(*this, q, Vec3{}, /*impulse=*/true);
   const auto rho = c.rho, rhoM = c.rhoM, b = c.b, A = c.A;
   const auto f = c.f, v = c.v;
   const auto div = c.div;
@@ -262,9 +266,17 @@ void MixtureSolver::computeViscousForces() {
   const auto fv = store_.get(fields_.fv);
   computePairForces(policy_, kernel_, c, neighbors_, s.get(fields_.x), s.get(fields_.u), s.get(fields_.rho), p,
                     s.get(fields_.rhoM), fv);
-  BoundaryModel::ForceInputs in{
-      s.get(fields_.x), s.get(fields_.u),        s.get(fields_.rho),          p,     s.get(fields_.rhoM),
-      &neighbors_,      Real(params_.viscosity), Real(params_.wallViscosity), epsH2, Vec3{}};
+  BoundaryModel::ForceInputs in{s.get(fields_.x),
+                                s.get(fields_.u),
+                                s.get(fields_.rho),
+                                p,
+                                s.get(fields_.rhoM),
+                                &neighbors_,
+                                Real(params_.viscosity),
+                                Real(params_.wallViscosity),
+                                epsH2,
+                                Vec3{},
+                                /*wallAcceleration=*/false};
   walls_->addForces(policy_, kernel_, in, fv);
 }
 
@@ -275,7 +287,7 @@ void MixtureSolver::solveDensity() {
   const auto u = std::as_const(store_).get(fields_.u);
   const auto fv = std::as_const(store_).get(fields_.fv);
   const auto p = store_.get(fields_.pSolve);
-  const SolveContext c(*this, p, g);
+  const SolveContext c(*this, p, g, /*impulse=*/false);
   const auto rho = c.rho, rhoM = c.rhoM, b = c.b, A = c.A;
   const auto f = c.f, v = c.v;
   const auto div = c.div;

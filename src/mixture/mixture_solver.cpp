@@ -98,8 +98,8 @@ void MixtureSolver::step() {
     ++steps_;
     return;
   }
-  // DFSPH: the step of the scene in as many equal parts as the velocities allow (substepCount),
-  // counted again before each part, so that the last one ends on the step.
+  // DFSPH: the step of the scene in parts: before each, the rest of the step in as many equal parts
+  // as the velocities allow (substepCount), so that the last one ends on the step.
   StageTimes sum;
   double done = 0;
   int substeps = 0;
@@ -182,6 +182,7 @@ void MixtureSolver::stepHeld(const Vec3d& velocity) {
   // u_1 = -2 alpha_0 u, so that alpha_0 u_0 + alpha_1 u_1 = 0 exactly (the paper's
   // u_1 = -(1 - (alpha_0 - alpha_1)) u as printed would give a mixture velocity of
   // 2 alpha_1 (alpha_0 - alpha_1) u, against its own u_m = 0). The drift is then alpha_0 u_0.
+  dt_ = params_.timeStep;  // a held step is never taken in parts
   Stopwatch total;
   StageTimes t;
   {
@@ -507,7 +508,7 @@ void MixtureSolver::changeParams(const SolverParams& params) {
   if (params.pressure != params_.pressure)
     throw std::invalid_argument("changeParams: the pressure solver is fixed for a run");
   params_ = params;
-  dt_ = dtLast_ = params_.timeStep;
+  dt_ = params_.timeStep;  // dtLast_ stays the step last taken, which the warm start scales from
   transport_ = PhaseTransport(params_.transport);
   // Keep the simulated time continuous across a change of time step.
   steps_ = std::uint64_t(std::llround(t / params_.timeStep));

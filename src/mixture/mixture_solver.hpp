@@ -180,7 +180,7 @@ class MixtureSolver {
   void computeViscousForces();
   void solveDensity();  // the pressure that keeps the density at the rest density
   struct SolveContext;
-  double jacobiFloor_ = 0;                       // A_i's floor per unit b_i: a tenth of a full neighbourhood's
+  double jacobiFloor_ = 0;                       // A_i's floor per unit b_i: half of a full neighbourhood's
   void computeForces();                          // step 4
   std::span<const Vec3> controlAccelerations();  // a^ctrl for step 5, or empty
   std::optional<Vec3d> heldVelocity() const;     // the active prescribed velocity, weighted

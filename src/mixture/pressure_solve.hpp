@@ -15,8 +15,10 @@
 //
 // A pressure p_i alone changes div_i by -dt p_i A_i, with the diagonal
 //   A_i = b_i (V0 sum_j grad W_ij + G_i) . (sum_j V_j grad W_ij + 2 G_i) + (V0 V_i) sum_j b_j |grad W_ij|^2,
-// G_i = sum_b V_b grad W_ib (a wall pushes with about twice the particle's own pressure, as
-// mirrored). Relaxed Jacobi divides each particle's residual by it (Ihmsen et al. 2014).
+// G_i = sum_b V_b grad W_ib (a wall pushes with twice the particle's own pressure, as a mirrored
+// wall does; the extrapolated wall of the default pushes with about 1.3 to 1.5 times it and
+// couples its neighbours in, so near walls the diagonal is too large, which only slows the
+// convergence there). Relaxed Jacobi divides each particle's residual by it (Ihmsen et al. 2014).
 
 #include <span>
 

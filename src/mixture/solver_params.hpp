@@ -28,7 +28,7 @@ struct IncompressibleParams {
   int maxIterations = 100;            // of each solve
   double relaxation = 0.5;            // omega of the Jacobi updates
   double warmStart = 0.8;             // a solve starts from this share of the last step's solution
-  // The scene's step is taken in equal parts, so that in each a particle moves at most cfl s and a
+  // The scene's step is taken in parts (counted again before each), so that in each a particle moves at most cfl s and a
   // phase drifts at most driftCfl s relative to it (s the spacing), and the explicit viscosity
   // stays stable (dt <= h^2 / (4 eta)).
   double cfl = 0.4;

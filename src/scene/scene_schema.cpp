@@ -128,7 +128,7 @@ Object<Scene> buildSceneSchema() {
                {.doc = "Make the velocities divergence-free at the start of each step (Bender & Koschier 2015); "
                        "false: the constant-density solve alone."})
       .integer("max_iterations", &IncompressibleParams::maxIterations,
-               {.doc = "Jacobi iterations of each solve at most.", .min = 1, .max = 10000})
+               {.doc = "Evaluations of each solve at most (at least 2: one update).", .min = 2, .max = 10000})
       .number("relaxation", &IncompressibleParams::relaxation,
               {.unit = "", .doc = "omega of the relaxed Jacobi updates.", .min = 0, .max = 1, .minExclusive = true})
       .number("warm_start", &IncompressibleParams::warmStart,
@@ -141,8 +141,8 @@ Object<Scene> buildSceneSchema() {
                .max = 0.95})
       .number("cfl", &IncompressibleParams::cfl,
               {.unit = "",
-               .doc = "The scene's time step is taken in as many equal parts as needed for every particle to move "
-                      "at most this many particle spacings in each (and for the explicit viscosity to stay stable, "
+               .doc = "The scene's time step is taken in parts, counted again before each from the velocities, so "
+                      "that every particle moves at most this many particle spacings in each (and for the explicit viscosity to stay stable, "
                       "dt <= h^2 / (4 eta)).",
                .min = 0,
                .max = 2,
