@@ -26,7 +26,6 @@
 #include <utility>
 
 #include "mixture/mixture_solver.hpp"
-#include "mixture/pair_forces.hpp"
 #include "mixture/pressure_solve.hpp"
 
 namespace mixsph {
@@ -257,27 +256,10 @@ void MixtureSolver::solveDivergence() {
 }
 
 void MixtureSolver::computeViscousForces() {
-  const FieldStore& s = store_;
-  const Real h = kernel_.supportRadius();
-  const Real epsH2 = Real(params_.epsilon) * h * h;
+  // Eq. 13 and 14 at zero pressure, and no pressure at the walls either.
   const auto p = store_.get(fields_.p);
   forEachParticle(policy_, store_.size(), [&](Index i) { p[i] = 0; });
-  PairForceParams c{Real(params_.viscosity), epsH2, Real(params_.restVolume())};
-  const auto fv = store_.get(fields_.fv);
-  computePairForces(policy_, kernel_, c, neighbors_, s.get(fields_.x), s.get(fields_.u), s.get(fields_.rho), p,
-                    s.get(fields_.rhoM), fv);
-  BoundaryModel::ForceInputs in{s.get(fields_.x),
-                                s.get(fields_.u),
-                                s.get(fields_.rho),
-                                p,
-                                s.get(fields_.rhoM),
-                                &neighbors_,
-                                Real(params_.viscosity),
-                                Real(params_.wallViscosity),
-                                epsH2,
-                                Vec3{},
-                                /*wallAcceleration=*/false};
-  walls_->addForces(policy_, kernel_, in, fv);
+  computeForces(store_.get(fields_.fv), Vec3{}, false);
 }
 
 void MixtureSolver::solveDensity() {

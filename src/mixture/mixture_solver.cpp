@@ -139,9 +139,9 @@ StageTimes MixtureSolver::advance() {
   }
   {
     ScopedTimer s(t.momentum);
-    if (!incompressible) computeForces();  // 4. Eq. 13, 14
-    updateVelocities();                    // 5-6. Eq. 15, 16 (or the equilibrium drift)
-    advect();                              // 7.
+    if (!incompressible) computeForces(store_.get(fields_.f), Vec3(params_.gravity), true);  // 4. Eq. 13, 14
+    updateVelocities();  // 5-6. Eq. 15, 16 (or the equilibrium drift)
+    advect();            // 7.
   }
   {
     ScopedTimer s(t.transport);
@@ -355,12 +355,11 @@ void MixtureSolver::computeDensityAndPressure() {
                   store_.get(fields_.p));
 }
 
-void MixtureSolver::computeForces() {
+void MixtureSolver::computeForces(std::span<Vec3> f, const Vec3& gravity, bool wallAcceleration) {
   const FieldStore& s = store_;
   const Real h = kernel_.supportRadius();
   const Real epsH2 = Real(params_.epsilon) * h * h;
   PairForceParams c{Real(params_.viscosity), epsH2, Real(params_.restVolume())};
-  const auto f = store_.get(fields_.f);
   computePairForces(policy_, kernel_, c, neighbors_, s.get(fields_.x), s.get(fields_.u), s.get(fields_.rho),
                     s.get(fields_.p), s.get(fields_.rhoM), f);
   BoundaryModel::ForceInputs in{s.get(fields_.x),
@@ -372,7 +371,8 @@ void MixtureSolver::computeForces() {
                                 Real(params_.viscosity),
                                 Real(params_.wallViscosity),
                                 epsH2,
-                                Vec3(params_.gravity)};
+                                gravity,
+                                wallAcceleration};
   walls_->addForces(policy_, kernel_, in, f);
 }
 

@@ -180,8 +180,9 @@ class MixtureSolver {
   void computeViscousForces();
   void solveDensity();  // the pressure that keeps the density at the rest density
   struct SolveContext;
-  double jacobiFloor_ = 0;                       // A_i's floor per unit b_i: half of a full neighbourhood's
-  void computeForces();                          // step 4
+  double jacobiFloor_ = 0;  // A_i's floor per unit b_i: half of a full neighbourhood's
+  // Step 4 into f (gravity: what the walls' pressure carries; wallAcceleration: and a moving wall's).
+  void computeForces(std::span<Vec3> f, const Vec3& gravity, bool wallAcceleration);
   std::span<const Vec3> controlAccelerations();  // a^ctrl for step 5, or empty
   std::optional<Vec3d> heldVelocity() const;     // the active prescribed velocity, weighted
   void stepHeld(const Vec3d& velocity);
