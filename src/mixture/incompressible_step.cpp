@@ -36,6 +36,20 @@ namespace {
 // closes in until the density solve takes over.
 constexpr Real kDivergenceDensity = Real(0.95);
 
+// The mean of value(i) >= 0 over the n particles, summed in blocks (the same for any thread count).
+template <class Value>
+double meanOver(const ExecutionPolicy& policy, BlockReduction<double>& sum, Index n, Value&& value) {
+  return sum.reduce(
+             policy, n, 0.0,
+             [&](Index begin, Index end) {
+               double s = 0;
+               for (Index i = begin; i < end; ++i) s += value(i);
+               return s;
+             },
+             [](double a, double b) { return a + b; }) /
+         double(std::max<Index>(n, 1));
+}
+
 // The relaxed Jacobi of both solves. evaluate() applies the current pressures (forces, predicted
 // velocities, their divergence); residual(i) is then particle i's compression still to remove (>= 0),
 // and update(i, r) adds the pressure that removes a share of it. The loop stops after an evaluation
@@ -43,26 +57,13 @@ constexpr Real kDivergenceDensity = Real(0.95);
 // those of that evaluation, but not before one update: the tolerance is on the mean, and a
 // warm-started pressure left alone where a few particles are compressed decays by warm_start
 // every step (transport_small.json blew up at 0.48 s when the first evaluation could end the
-// solve). Returns the evaluations and the last mean.
+// solve). Returns the evaluations.
 template <class Evaluate, class Residual, class Update>
-std::pair<int, double> relaxedJacobi(const ExecutionPolicy& policy, BlockReduction<double>& sum, Index n,
-                                     int maxIterations, double tolerance, Evaluate&& evaluate, Residual&& residual,
-                                     Update&& update) {
-  int it = 0;
-  double error = 0;
-  while (true) {
+int relaxedJacobi(const ExecutionPolicy& policy, BlockReduction<double>& sum, Index n, int maxIterations,
+                  double tolerance, Evaluate&& evaluate, Residual&& residual, Update&& update) {
+  for (int it = 1;; ++it) {
     evaluate();
-    ++it;
-    error = sum.reduce(
-                policy, n, 0.0,
-                [&](Index begin, Index end) {
-                  double s = 0;
-                  for (Index i = begin; i < end; ++i) s += residual(i);
-                  return s;
-                },
-                [](double a, double b) { return a + b; }) /
-            double(std::max<Index>(n, 1));
-    if ((error <= tolerance && it >= 2) || it >= maxIterations) return {it, error};
+    if ((it >= 2 && meanOver(policy, sum, n, residual) <= tolerance) || it >= maxIterations) return it;
     forEachParticle(policy, n, [&](Index i) { update(i, residual(i)); });
   }
 }
@@ -129,8 +130,8 @@ void MixtureSolver::addIncompressibleFields() {
   fields_.wallFlux = store_.add<Real>("wallFlux", 1, FieldRole::Scratch);
   // The floor of A_i: half of b_i V0^2 sum_j |grad W_ij|^2 over a full cubic lattice of the
   // spacing. A droplet that barely touches the fluid has A_i -> 0, and its exact diagonal would give
-  // it a pressure of order 1 / A_i that kicks it off. (transport_small.json, 1.6 to 2.5 s: a floor
-  // of a tenth left 5 to 7 particles faster than 1.5 m/s as the tank settled, half 0 to 3.)
+  // it a pressure of order 1 / A_i that kicks it off. (transport_small.json as the tank settles: a
+  // floor of a tenth left 5 and 7 particles faster than 1.5 m/s at 2.32 and 2.48 s, a half 3 and 1.)
   const double s = params_.spacing, h = params_.supportRadius(), V0 = params_.restVolume();
   const int n = int(std::ceil(h / s));
   double sum = 0;
@@ -145,6 +146,7 @@ void MixtureSolver::addIncompressibleFields() {
 }
 
 int MixtureSolver::substepCount(double rest) const {
+  if (params_.pressure != PressureSolver::Dfsph) return 1;  // WCSPH's step is the acoustic one
   const IncompressibleParams& ip = params_.incompressible;
   const Index K = phases_.count(), n = store_.size();
   const auto u = store_.get(fields_.u);
@@ -167,7 +169,8 @@ int MixtureSolver::substepCount(double rest) const {
         return r;
       },
       [](double a, double b) { return std::max(a, b); });
-  // Explicit viscosity: stable below 0.5 h^2 / eta (measured), kept at half that.
+  // Explicit viscosity: a column at rest blew up at 0.5 h^2 / eta and stayed at 0.25 (docs/performance.md,
+  // the attempts before), kept at the latter.
   const double h = params_.supportRadius(), eta = std::max(params_.viscosity, params_.wallViscosity);
   const double viscous = eta > 0 ? eta / (0.25 * h * h) : 0;
   const double parts = std::ceil(rest * std::max(rate, viscous) * (1 - 1e-12));
@@ -199,18 +202,8 @@ void MixtureSolver::prepareSolves() {
   const Real floor = Real(jacobiFloor_);
   forEachParticle(policy_, store_.size(), [&](Index i) { A[i] = std::max(A[i], floor * b[i]); });
   const auto rhoM = s.get(fields_.rhoM);
-  const double compression = errorSum_.reduce(
-                                 policy_, store_.size(), 0.0,
-                                 [&](Index begin, Index end) {
-                                   double sum = 0;
-                                   for (Index i = begin; i < end; ++i)
-                                     sum += std::max(Real(0), rho[i] / rhoM[i] - Real(1));
-                                   return sum;
-                                 },
-                                 [](double a, double c) { return a + c; }) /
-                             double(std::max<Index>(store_.size(), 1));
-  pressureReport_.compression = compression;
-  pressureReport_.compressionSum += compression;
+  pressureReport_.compressionSum += meanOver(policy_, errorSum_, store_.size(),
+                                             [&](Index i) { return std::max(Real(0), rho[i] / rhoM[i] - Real(1)); });
   ++pressureReport_.parts;
 }
 
@@ -230,7 +223,7 @@ void MixtureSolver::solveDivergence() {
   const Real gamma = Real(ip.warmStart * dt_ / dtLast_);
   forEachParticle(policy_, n, [&](Index i) { q[i] = active(i) ? gamma * q[i] : Real(0); });
   // div_i dt, the compression the velocities would bring in a step, where the solve acts.
-  const auto [it, error] = relaxedJacobi(
+  const int it = relaxedJacobi(
       policy_, errorSum_, n, ip.maxIterations, ip.divergenceTolerance,
       [&] {
         c.force();
@@ -250,9 +243,7 @@ void MixtureSolver::solveDivergence() {
       for (Index k = 0; k < K; ++k) w[k] += f[i] * b[i];
     u[i] += f[i] * b[i];
   });
-  pressureReport_.divergenceIterations = it;
   pressureReport_.divergenceIterationsTotal += std::uint64_t(it);
-  pressureReport_.divergenceError = error;
 }
 
 void MixtureSolver::computeViscousForces() {
@@ -278,7 +269,7 @@ void MixtureSolver::solveDensity() {
   const Real gamma = Real(ip.warmStart);
   forEachParticle(policy_, n, [&](Index i) { p[i] *= gamma; });
   // rho / rho_m after the step, as far as it exceeds 1.
-  const auto [it, error] = relaxedJacobi(
+  const int it = relaxedJacobi(
       policy_, errorSum_, n, ip.maxIterations, ip.densityTolerance,
       [&] {
         c.force();
@@ -292,9 +283,7 @@ void MixtureSolver::solveDensity() {
     f[i] += fv[i];
     pOut[i] = p[i];
   });
-  pressureReport_.densityIterations = it;
   pressureReport_.densityIterationsTotal += std::uint64_t(it);
-  pressureReport_.densityError = error;
 }
 
 }  // namespace mixsph

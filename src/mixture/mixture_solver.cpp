@@ -93,13 +93,8 @@ void MixtureSolver::step() {
     return;
   }
   heldLast_ = false;
-  if (params_.pressure != PressureSolver::Dfsph) {
-    times_ = advance();
-    ++steps_;
-    return;
-  }
-  // DFSPH: the step of the scene in parts: before each, the rest of the step in as many equal parts
-  // as the velocities allow (substepCount), so that the last one ends on the step.
+  // The step of the scene in parts (one with WCSPH): before each, the rest of the step in as many
+  // equal parts as the velocities allow (substepCount), so that the last one ends on the step.
   StageTimes sum;
   double done = 0;
   int substeps = 0;
@@ -341,14 +336,9 @@ void MixtureSolver::computeDensityAndPressure() {
   computeDensityRatio(policy_, kernel_, V0, neighbors_, x, rho);
   walls_->addDensity(policy_, kernel_, x, rho);
   if (params_.pressure == PressureSolver::Dfsph) {
-    // The solves find the pressure; until then it is the last step's.
+    // The solves find the pressure (solveDensity writes p).
     const auto rhoM = std::as_const(store_).get(fields_.rhoM);
-    const auto pSolve = std::as_const(store_).get(fields_.pSolve);
-    const auto p = store_.get(fields_.p);
-    forEachParticle(policy_, store_.size(), [&](Index i) {
-      rho[i] *= rhoM[i];
-      p[i] = pSolve[i];
-    });
+    forEachParticle(policy_, store_.size(), [&](Index i) { rho[i] *= rhoM[i]; });
     return;
   }
   computePressure(policy_, Real(params_.resolvedStiffness()), std::as_const(store_).get(fields_.rhoM), rho,

@@ -56,15 +56,11 @@ struct FluidFields {
   FieldId<Real> wallFlux;  // c_i = sum_b V_b v_b . grad W_ib
 };
 
-// What the incompressible solves did (model.pressure = "dfsph"): in the last step, and summed
-// over the run.
+// The parts of the steps and what the incompressible solves did (model.pressure = "dfsph").
 struct PressureReport {
-  int substeps = 1;                                     // parts the last step was taken in
-  int divergenceIterations = 0, densityIterations = 0;  // of the last part
-  double divergenceError = 0;                           // mean max(0, dt D(rho / rho_m)/Dt) before the last update
-  double densityError = 0;  // mean max(0, rho / rho_m - 1) predicted, before the last update
-  double compression = 0;   // mean max(0, rho / rho_m - 1) at the start of the last part
-  // Since the start: parts taken, the solves' iterations, and the compressions summed over the parts.
+  int substeps = 1;  // parts the last step was taken in (1 with WCSPH)
+  // Since the start: parts taken, the solves' evaluations, and the mean compression
+  // max(0, rho / rho_m - 1) at the start of each part, summed over the parts.
   std::uint64_t parts = 0, divergenceIterationsTotal = 0, densityIterationsTotal = 0;
   double compressionSum = 0;
 };
@@ -95,8 +91,8 @@ struct StageTimes {
 
 class MixtureSolver {
  public:
-  MixtureSolver(const SolverParams& params, PhaseTable phases, InitialFluid fluid, std::unique_ptr<BoundaryModel> walls,
-                ExecutionPolicy policy = {});
+  MixtureSolver(const SolverParams& params, PhaseTable phases, InitialFluid fluid,
+                std::unique_ptr<BoundaryModel> walls, ExecutionPolicy policy = {});
 
   // Advances by one time step; throws BlowUpError if the state stops being finite or a
   // particle moves more than half a support radius in a step.
@@ -168,28 +164,28 @@ class MixtureSolver {
   void restartClock() { steps_ = 0; }
 
  private:
-  StageTimes advance();                 // steps 0-9 by dt_
-  int substepCount(double rest) const;  // DFSPH: parts of `rest` the velocities allow
-  void emitFluid();                     // step 0 (sources)
-  void sortAndFindNeighbors();          // step 1
-  void computeDensityAndPressure();     // steps 2-3
-  // model.pressure = "dfsph" in place of steps 3-4 (mixture/incompressible_step.cpp):
-  void addIncompressibleFields();
-  void prepareSolves();    // b_i, G_i, c_i, A_i at the new positions
-  void solveDivergence();  // the velocities divergence-free
-  void computeViscousForces();
-  void solveDensity();  // the pressure that keeps the density at the rest density
-  struct SolveContext;
-  double jacobiFloor_ = 0;  // A_i's floor per unit b_i: half of a full neighbourhood's
+  StageTimes advance();              // steps 0-9 by dt_
+  int substepCount(double rest) const;  // parts of `rest` the velocities allow (1 with WCSPH)
+  void emitFluid();                  // step 0 (sources)
+  void sortAndFindNeighbors();       // step 1
+  void computeDensityAndPressure();  // steps 2-3
   // Step 4 into f (gravity: what the walls' pressure carries; wallAcceleration: and a moving wall's).
   void computeForces(std::span<Vec3> f, const Vec3& gravity, bool wallAcceleration);
+  // model.pressure = "dfsph" in place of steps 3-4 (mixture/incompressible_step.cpp):
+  void addIncompressibleFields();
+  void prepareSolves();         // b_i, G_i, c_i, A_i at the new positions
+  void solveDivergence();       // the velocities divergence-free
+  void computeViscousForces();  // Eq. 14 and the walls' friction, into fv
+  void solveDensity();          // the pressure that keeps the density at the rest density
+  struct SolveContext;
+  double jacobiFloor_ = 0;  // A_i's floor per unit b_i: half of a full neighbourhood's
   std::span<const Vec3> controlAccelerations();  // a^ctrl for step 5, or empty
   std::optional<Vec3d> heldVelocity() const;     // the active prescribed velocity, weighted
   void stepHeld(const Vec3d& velocity);
-  void updateVelocities();     // steps 5-6
-  void advect();               // step 7
-  void transportPhases();      // step 8
-  void updateFromFractions();  // step 9
+  void updateVelocities();           // steps 5-6
+  void advect();                     // step 7
+  void transportPhases();            // step 8
+  void updateFromFractions();        // step 9
   void checkHealth() const;
 
   SolverParams params_;

@@ -28,9 +28,9 @@ struct IncompressibleParams {
   int maxIterations = 100;            // of each solve
   double relaxation = 0.5;            // omega of the Jacobi updates
   double warmStart = 0.8;             // a solve starts from this share of the last step's solution
-  // The scene's step is taken in parts (counted again before each), so that in each a particle moves at most cfl s and a
-  // phase drifts at most driftCfl s relative to it (s the spacing), and the explicit viscosity
-  // stays stable (dt <= h^2 / (4 eta)).
+  // The scene's step is taken in parts (counted again before each), so that in each a particle
+  // moves at most cfl s and a phase drifts at most driftCfl s relative to it (s the spacing), and
+  // the explicit viscosity stays stable (dt <= h^2 / (4 eta)).
   double cfl = 0.4;
   double driftCfl = 1.0;
   int maxSubsteps = 1000;
@@ -53,24 +53,24 @@ struct DragParams {
 };
 
 struct SolverParams {
-  double spacing = 0.005;      // s, particle spacing (m); V0 = s^3
-  double supportFactor = 2.0;  // h = supportFactor * s
-  double timeStep = 1e-4;      // dt (s), resolved from the scene's step or CFL factor
-  double speedOfSound = 88.5;  // c_s (m/s)
-  double stiffness = 0.0;      // kappa (Pa per kg/m^3); 0: c_s^2 / 7
-  double viscosity = 0.05;     // eta of the artificial viscosity, Eq. 14 (m^2/s); below ~0.04 a
-                               // compressed lattice at rest rearranges (docs/validation.md, walls)
-  double wallViscosity = 0.0;  // eta_w, wall friction (no slip) on top of the free-slip viscosity (m^2/s)
+  double spacing = 0.005;       // s, particle spacing (m); V0 = s^3
+  double supportFactor = 2.0;   // h = supportFactor * s
+  double timeStep = 1e-4;       // dt (s), resolved from the scene's step or CFL factor
+  double speedOfSound = 88.5;   // c_s (m/s)
+  double stiffness = 0.0;       // kappa (Pa per kg/m^3); 0: c_s^2 / 7
+  double viscosity = 0.05;      // eta of the artificial viscosity, Eq. 14 (m^2/s); below ~0.04 a
+                                // compressed lattice at rest rearranges (docs/validation.md, walls)
+  double wallViscosity = 0.0;   // eta_w, wall friction (no slip) on top of the free-slip viscosity (m^2/s)
   Vec3d gravity{0.0, -9.81, 0.0};
   MixtureModel model = MixtureModel::Dynamic;
   PressureSolver pressure = PressureSolver::Wcsph;
   BoundaryMethod boundary = BoundaryMethod::Extrapolated;
   IncompressibleParams incompressible;  // pressure = Dfsph
-  double separation = 0.05;             // C_m of the equilibrium model (s)
-  double equilibriumResponse = 0.02;    // time over which its drift follows the acceleration (s); 0: at once
+  double separation = 0.05;           // C_m of the equilibrium model (s)
+  double equilibriumResponse = 0.02;  // time over which its drift follows the acceleration (s); 0: at once
   DragParams drag;
-  double diffusion = 0.0;               // C_d (m^2/s)
-  TransportParams transport;            // transport/transport_params.hpp
+  double diffusion = 0.0;  // C_d (m^2/s)
+  TransportParams transport;  // transport/transport_params.hpp
   double phaseThreshold = 1e-6;         // fraction below which a phase moves with the mixture
   double epsilon = 0.01;                // regulariser of Eq. 14 and 18
   Box domain{{-1, -1, -1}, {1, 1, 1}};  // fluid leaving it is removed (m)

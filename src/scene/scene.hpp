@@ -94,11 +94,11 @@ struct MotionSpec {
   MotionType type = MotionType::None;
   std::vector<KeyframeSpec> keyframes;
   Interpolation interpolation = Interpolation::Smooth;
-  Vec3d amplitude;          // periodic translation amplitude (m)
-  double frequency = 0;     // of the translation (Hz)
-  Vec3d axis{0, 1, 0};      // periodic rotation axis
+  Vec3d amplitude;        // periodic translation amplitude (m)
+  double frequency = 0;   // of the translation (Hz)
+  Vec3d axis{0, 1, 0};    // periodic rotation axis
   double angularSpeed = 0;  // deg/s
-  Vec3d pivot;              // centre of the rotations (m)
+  Vec3d pivot;            // centre of the rotations (m)
 };
 
 // A wall sampled with boundary particles: a box tank or solid box, or a shape.
@@ -120,11 +120,11 @@ enum class EmitterShape { Disc, Rectangle };
 struct EmitterSpec {
   EmitterShape shape = EmitterShape::Disc;
   Vec3d center;
-  Vec3d direction{0, -1, 0};     // any length but zero
-  double radius = 0;             // disc (m)
+  Vec3d direction{0, -1, 0};  // any length but zero
+  double radius = 0;          // disc (m)
   double width = 0, height = 0;  // rectangle (m)
-  Vec3d up{0, 1, 0};             // rectangle: the direction of its height
-  double speed = 0;              // m/s
+  Vec3d up{0, 1, 0};          // rectangle: the direction of its height
+  double speed = 0;           // m/s
   std::vector<double> fractions;
   double start = 0;           // s
   std::optional<double> end;  // s; unset: until the run ends
@@ -139,8 +139,8 @@ struct SinkSpec {
 // or a ShapeSpec); targets also have the time they take over.
 struct ControlShapeSpec : ShapeSpec {
   std::string type = "box";
-  Vec3d min, max;   // box corners (m)
-  double time = 0;  // targets: from when this shape is the target (s)
+  Vec3d min, max;    // box corners (m)
+  double time = 0;   // targets: from when this shape is the target (s)
 };
 
 struct VelocityKeyframeSpec {
@@ -154,32 +154,32 @@ enum class ControlSampling { Volume, Surface };
 // `attract`, `control_particles`, `pattern`, `prescribed_velocity` or `filter`.
 struct ControlSpec {
   std::string type = "attract";
-  std::string phase;                     // the controlled phase's name
-  Index phaseIndex = 0;                  // resolved by the loader
-  double start = 0;                      // s
-  std::optional<double> end;             // s; unset: until the run ends
-  double ramp = 0;                       // s
-  std::optional<double> release;         // s; the fade out, unset: ramp
+  std::string phase;         // the controlled phase's name
+  Index phaseIndex = 0;      // resolved by the loader
+  double start = 0;          // s
+  std::optional<double> end;  // s; unset: until the run ends
+  double ramp = 0;           // s
+  std::optional<double> release;  // s; the fade out, unset: ramp
   std::vector<ControlShapeSpec> region;  // union; empty: everywhere (filter: required)
-  double strength = 0;                   // k1 (attract), k2 (control_particles, filter), k4 (pattern)
+  double strength = 0;       // k1 (attract), k2 (control_particles, filter), k4 (pattern)
   // attract:
   Vec3d center;
-  MotionSpec motion;  // attract: moves the centre; control_particles: the targets
+  MotionSpec motion;         // attract: moves the centre; control_particles: the targets
   // control_particles:
   std::vector<ControlShapeSpec> targets;
   ControlSampling sample = ControlSampling::Volume;
   std::optional<double> spacing;  // of the control particles (m); unset: the particle spacing
   double k3 = 0.1;
-  double blend = 0;  // s
+  double blend = 0;          // s
   // pattern:
-  std::string image;  // PNG, relative to the scene file
+  std::string image;         // PNG, relative to the scene file
   Vec3d origin, uAxis{1, 0, 0}, vAxis{0, 0, -1};
   double width = 0, height = 0, blur = 0;
   // prescribed_velocity:
   Vec3d velocity;
   std::vector<VelocityKeyframeSpec> keyframes;
   // filter:
-  double drag = 0;  // k_f (1/s)
+  double drag = 0;           // k_f (1/s)
 };
 
 // How the fluid starts (docs/scene-reference.md, `initial`).

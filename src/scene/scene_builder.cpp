@@ -140,8 +140,8 @@ SampledScene sampleScene(const Scene& scene, const std::string& where) {
       const std::unique_ptr<Shape> shape = makeShape(wall, wall.type, path);
       ShellOptions options;
       options.layers = wall.layers;
-      ShellSamples shell =
-          sampleShell(*shape, lattice, wall.side == WallSide::Inside ? FluidSide::Inside : FluidSide::Outside, options);
+      ShellSamples shell = sampleShell(*shape, lattice,
+                                       wall.side == WallSide::Inside ? FluidSide::Inside : FluidSide::Outside, options);
       if (shell.x.empty()) throw InputError(path, "the wall holds no boundary particle");
       samples.x = std::move(shell.x);
       samples.normal = std::move(shell.normal);

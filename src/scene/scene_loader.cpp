@@ -153,15 +153,12 @@ void validateControls(Scene& s) {
   for (std::size_t c = 0; c < s.controls.size(); ++c) {
     ControlSpec& ctl = s.controls[c];
     const std::string p = schema::elementPath("controls", c);
-    const auto phase =
-        std::find_if(s.phases.begin(), s.phases.end(), [&](const Phase& ph) { return ph.name == ctl.phase; });
+    const auto phase = std::find_if(s.phases.begin(), s.phases.end(), [&](const Phase& ph) { return ph.name == ctl.phase; });
     check(phase != s.phases.end(), p + ".phase", "unknown phase \"" + ctl.phase + "\"; valid: " + names);
     ctl.phaseIndex = Index(phase - s.phases.begin());
-    check(!ctl.end || *ctl.end > ctl.start, p + ".end",
-          "must be after `start` (" + schema::dump(Json(ctl.start)) + " s)");
+    check(!ctl.end || *ctl.end > ctl.start, p + ".end", "must be after `start` (" + schema::dump(Json(ctl.start)) + " s)");
     check(!ctl.end || ctl.ramp + ctl.release.value_or(ctl.ramp) <= *ctl.end - ctl.start,
-          p + (ctl.release ? ".release" : ".ramp"),
-          "the fades in and out (ramp + release) must fit between `start` and `end`");
+          p + (ctl.release ? ".release" : ".ramp"), "the fades in and out (ramp + release) must fit between `start` and `end`");
     for (std::size_t r = 0; r < ctl.region.size(); ++r) {
       const ControlShapeSpec& shape = ctl.region[r];
       if (shape.type != "box") continue;  // shapes: as they are built
@@ -269,8 +266,7 @@ void validateRelations(Scene& s) {
   }
   for (std::size_t k = 0; k < s.sinks.size(); ++k)
     for (int d = 0; d < 3; ++d)
-      check(s.sinks[k].min[d] < s.sinks[k].max[d], schema::elementPath("sinks", k),
-            "min must be below max on every axis");
+      check(s.sinks[k].min[d] < s.sinks[k].max[d], schema::elementPath("sinks", k), "min must be below max on every axis");
   const std::set<std::string> faces{"-x", "+x", "-y", "+y", "-z", "+z"};
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
     const WallSpec& wall = s.walls[w];

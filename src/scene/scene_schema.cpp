@@ -21,8 +21,7 @@ void addShape(Object<S>& o, const std::string& type) {
       .number("degrees", &RotationSpec::degrees, {.unit = "deg", .doc = "Angle, right-handed about the axis."});
   if (type == "sphere") {
     o.vector3("center", &S::center, {.unit = "m", .doc = "Centre.", .required = true})
-        .number("radius", &S::radius,
-                {.unit = "m", .doc = "Radius.", .min = 0, .minExclusive = true, .required = true});
+        .number("radius", &S::radius, {.unit = "m", .doc = "Radius.", .min = 0, .minExclusive = true, .required = true});
   } else if (type == "cylinder") {
     o.vector3("base", &S::base, {.unit = "m", .doc = "Centre of one end.", .required = true})
         .vector3("axis", &S::axis, {.doc = "Direction of the axis from `base` (any length but zero)."})
@@ -101,14 +100,13 @@ Object<Scene> buildSceneSchema() {
                        "from the first prediction, in 16 bits (about 60 B more per particle; the transport is about "
                        "a quarter faster where a third of the particles go negative, as in a splash, and the "
                        "rounding costs some conservation)."})
-      .boolean(
-          "carry_momentum", &TransportParams::carryMomentum,
-          {.doc = "Phase volume that moves into a particle brings its phase velocity: after the transport, "
-                  "u_k becomes the volume-weighted mean of the volume that stayed and the volume that came in "
-                  "(the u_k . grad u_k term the paper drops, in donor-cell form), so the transport keeps every "
-                  "phase's momentum (exactly with `limiter`). Off by default (the paper's model): the extra pass over "
-                  "the pairs costs about twice the transport's own time (unmixing.json: 14.3 against 4.9 ms "
-                  "per step)."});
+      .boolean("carry_momentum", &TransportParams::carryMomentum,
+               {.doc = "Phase volume that moves into a particle brings its phase velocity: after the transport, "
+                       "u_k becomes the volume-weighted mean of the volume that stayed and the volume that came in "
+                       "(the u_k . grad u_k term the paper drops, in donor-cell form), so the transport keeps every "
+                       "phase's momentum (exactly with `limiter`). Off by default (the paper's model): the extra pass over "
+                       "the pairs costs about twice the transport's own time (unmixing.json: 14.3 against 4.9 ms "
+                       "per step)."});
 
   Object<IncompressibleParams> incompressible("the incompressible solves of `pressure: dfsph`");
   incompressible
@@ -142,8 +140,8 @@ Object<Scene> buildSceneSchema() {
       .number("cfl", &IncompressibleParams::cfl,
               {.unit = "",
                .doc = "The scene's time step is taken in parts, counted again before each from the velocities, so "
-                      "that every particle moves at most this many particle spacings in each (and for the explicit viscosity to stay stable, "
-                      "dt <= h^2 / (4 eta)).",
+                      "that every particle moves at most this many particle spacings in each (and the explicit "
+                      "viscosity stays stable, dt <= h^2 / (4 eta)).",
                .min = 0,
                .max = 2,
                .minExclusive = true})
@@ -298,8 +296,7 @@ Object<Scene> buildSceneSchema() {
               {.doc = "Between keyframes: `linear` (the velocity jumps at each keyframe) or `smooth` (a C1 cubic, "
                       "Catmull-Rom, starting and ending at rest)."})
       .vector3("amplitude", &MotionSpec::amplitude, {.unit = "m", .doc = "Periodic: translation amplitude A."})
-      .number("frequency", &MotionSpec::frequency,
-              {.unit = "Hz", .doc = "Periodic: frequency f of the translation.", .min = 0})
+      .number("frequency", &MotionSpec::frequency, {.unit = "Hz", .doc = "Periodic: frequency f of the translation.", .min = 0})
       .vector3("axis", &MotionSpec::axis, {.doc = "Periodic: rotation axis through `pivot` (any length but zero)."})
       .number("angular_speed", &MotionSpec::angularSpeed,
               {.unit = "deg/s", .doc = "Periodic: angular speed of the rotation, right-handed about `axis`."})
@@ -315,10 +312,9 @@ Object<Scene> buildSceneSchema() {
   solid.vector3("min", &WallSpec::min, {.unit = "m", .doc = "Lower corner.", .required = true})
       .vector3("max", &WallSpec::max, {.unit = "m", .doc = "Upper corner.", .required = true})
       .integer("layers", &WallSpec::layers, {.doc = "Layers of boundary particles.", .min = 1, .max = 4});
-  const TextSpec motionDoc{.doc =
-                               "A prescribed rigid motion: the wall's particles move, and their velocity enters the "
-                               "pressure and viscous terms, so the wall pushes and (with `wall_viscosity`) drags "
-                               "fluid."};
+  const TextSpec motionDoc{.doc = "A prescribed rigid motion: the wall's particles move, and their velocity enters the "
+                                  "pressure and viscous terms, so the wall pushes and (with `wall_viscosity`) drags "
+                                  "fluid."};
   tank.object("motion", &WallSpec::motion, motion, motionDoc);
   solid.object("motion", &WallSpec::motion, motion, motionDoc);
 
@@ -344,8 +340,7 @@ Object<Scene> buildSceneSchema() {
       .number("radius", &EmitterSpec::radius, {.unit = "m", .doc = "Disc: radius.", .min = 0})
       .number("width", &EmitterSpec::width, {.unit = "m", .doc = "Rectangle: width.", .min = 0})
       .number("height", &EmitterSpec::height, {.unit = "m", .doc = "Rectangle: height, along `up`.", .min = 0})
-      .vector3("up", &EmitterSpec::up,
-               {.doc = "Rectangle: the direction of its height (made perpendicular to `direction`)."})
+      .vector3("up", &EmitterSpec::up, {.doc = "Rectangle: the direction of its height (made perpendicular to `direction`)."})
       .number("speed", &EmitterSpec::speed,
               {.unit = "m/s",
                .doc = "Speed U of the emitted fluid: the volume rate is the opening's area times U (layers of the "
@@ -354,9 +349,7 @@ Object<Scene> buildSceneSchema() {
                .minExclusive = true,
                .required = true})
       .numbers("fractions", &EmitterSpec::fractions,
-               {.doc = "Volume fraction of each phase of the emitted fluid; they sum to 1.",
-                .min = 0,
-                .max = 1,
+               {.doc = "Volume fraction of each phase of the emitted fluid; they sum to 1.", .min = 0, .max = 1,
                 .required = true})
       .number("start", &EmitterSpec::start, {.unit = "s", .doc = "When the emitter opens.", .min = 0})
       .number("end", &EmitterSpec::end, {.unit = "s", .doc = "When it closes (unset: never).", .min = 0});
@@ -388,8 +381,7 @@ Object<Scene> buildSceneSchema() {
   };
   Object<VelocityKeyframeSpec> velocityKey("a prescribed velocity at a time");
   velocityKey.number("time", &VelocityKeyframeSpec::time, {.unit = "s", .doc = "Time.", .required = true})
-      .vector3("velocity", &VelocityKeyframeSpec::velocity,
-               {.unit = "m/s", .doc = "u at that time.", .required = true});
+      .vector3("velocity", &VelocityKeyframeSpec::velocity, {.unit = "m/s", .doc = "u at that time.", .required = true});
   auto control = [&](const std::string& type, const std::string& title) {
     Object<ControlSpec> o(title);
     o.text("phase", &ControlSpec::phase, {.doc = "Name of the phase it acts on.", .required = true})
@@ -440,8 +432,7 @@ Object<Scene> buildSceneSchema() {
       o.text("image", &ControlSpec::image,
              {.doc = "A PNG (converted to grey), relative to the scene file: c(x) is its grey level in [0, 1].",
               .required = true})
-          .vector3("origin", &ControlSpec::origin,
-                   {.unit = "m", .doc = "The image's lower left corner.", .required = true})
+          .vector3("origin", &ControlSpec::origin, {.unit = "m", .doc = "The image's lower left corner.", .required = true})
           .vector3("u_axis", &ControlSpec::uAxis, {.doc = "Along the image's width (any length but zero)."})
           .vector3("v_axis", &ControlSpec::vAxis,
                    {.doc = "Along its height, upwards in the image (not parallel to `u_axis`; made perpendicular)."})
@@ -460,21 +451,17 @@ Object<Scene> buildSceneSchema() {
                         "theirs)."});
     } else if (type == "filter") {
       o.number("drag", &ControlSpec::drag,
-               {.unit = "1/s",
-                .doc = "k_f: the phase's velocity inside the filter relaxes to rest at this rate.",
-                .min = 0,
-                .required = true})
+               {.unit = "1/s", .doc = "k_f: the phase's velocity inside the filter relaxes to rest at this rate.",
+                .min = 0, .required = true})
           .number("strength", &ControlSpec::strength,
                   {.unit = "m/s^2",
                    .doc = "k2 of the near field of control particles filling the filter (0: none).",
                    .min = 0})
-          .number("k3", &ControlSpec::k3, {.unit = "", .doc = "k3 of the near field.", .min = 0, .minExclusive = true})
+          .number("k3", &ControlSpec::k3,
+                  {.unit = "", .doc = "k3 of the near field.", .min = 0, .minExclusive = true})
           .number("spacing", &ControlSpec::spacing,
-                  {.unit = "m",
-                   .doc = "Spacing of the control particles filling the filter (unset: twice the "
-                          "particle spacing).",
-                   .min = 0,
-                   .minExclusive = true});
+                  {.unit = "m", .doc = "Spacing of the control particles filling the filter (unset: twice the "
+                                       "particle spacing).", .min = 0, .minExclusive = true});
     }
     return o;
   };
