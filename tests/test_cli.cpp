@@ -56,7 +56,7 @@ TEST(Cli, RunWritesStatisticsFramesAndSummary) {
   EXPECT_EQ(header,
             "frame,step,time,n_fluid,dt,max_speed,mean_density_error,max_density_error,kinetic_energy,"
             "potential_energy,volume_0,volume_rel_error_0,min_alpha_0,volume_1,volume_rel_error_1,min_alpha_1,"
-            "ms_neighbors,ms_density,ms_momentum,ms_transport,ms_step,corrected_particles,clamped_particles,emitted,removed,ms_control");
+            "ms_neighbors,ms_density,ms_momentum,ms_transport,ms_step,corrected_particles,clamped_particles,emitted,removed,ms_control,parts");
   int rows = 0;
   while (std::getline(stats, row)) ++rows;
   // 100 steps of 0.1 ms at 400 frames/s: frame 0 and four more.
@@ -80,6 +80,34 @@ TEST(Cli, RunWritesStatisticsFramesAndSummary) {
   EXPECT_TRUE(fs::exists(out + "/scene.json"));
   // No temporary files are left behind.
   for (const auto& e : fs::recursive_directory_iterator(out)) EXPECT_NE(e.path().extension(), ".part");
+}
+
+// The last column of stats.csv's rows after frame 0.
+std::vector<double> lastColumn(const std::string& statsPath) {
+  std::ifstream stats(statsPath);
+  std::string row;
+  std::getline(stats, row);  // header
+  std::getline(stats, row);  // frame 0
+  std::vector<double> values;
+  while (std::getline(stats, row)) values.push_back(std::stod(row.substr(row.rfind(',') + 1)));
+  return values;
+}
+
+TEST(Cli, StatsCountThePartsOfASteps) {
+  const std::string scene = writeScene("tiny.json", kTiny);
+  const std::string wcsph = freshDir("tiny-wcsph"), dfsph = freshDir("tiny-dfsph");
+  Outcome r = runProgram("run " + scene + " --out " + wcsph + " --quiet --steps 20");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (double parts : lastColumn(wcsph + "/stats.csv")) EXPECT_EQ(parts, 1.0);
+  // DFSPH at 5 ms steps, two per frame: the explicit viscosity (eta 0.05, h 0.02 m) allows parts of
+  // h^2 / (4 eta) = 2 ms at most, so every step takes at least three.
+  r = runProgram("run " + scene + " --out " + dfsph +
+                 " --quiet --set model.pressure=dfsph --set time.cfl=null --set time.step=0.005 "
+                 "--set time.end=0.05 --set time.frame_rate=100");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::vector<double> parts = lastColumn(dfsph + "/stats.csv");
+  EXPECT_EQ(parts.size(), 5u);
+  for (double p : parts) EXPECT_GE(p, 3.0);
 }
 
 TEST(Cli, OverridesAndStepLimitsApply) {

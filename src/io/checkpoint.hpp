@@ -18,8 +18,9 @@
 
 namespace mixsph {
 
-// 2: the solver's state holds the last time step taken (DFSPH's parts).
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+// 2: the solver's state holds the last time step taken (DFSPH's parts). 3: the run's loop holds
+// the parts of the frame's steps (stats.csv's `parts`).
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 struct CheckpointHeader {
   std::uint32_t version = kCheckpointVersion;

@@ -28,7 +28,7 @@ std::uint64_t Simulation::totalSteps(const RunLimits& limits) const {
 }
 
 FrameRecord Simulation::record(std::uint64_t frame, const StageTimes& msPerStep, const std::vector<double>& minAlpha,
-                               double corrected, double clamped) {
+                               double corrected, double clamped, double parts) {
   const MixtureDiagnostics d = diagnose(*solver_);
   FrameRecord r;
   r.frame = frame;
@@ -56,6 +56,7 @@ FrameRecord Simulation::record(std::uint64_t frame, const StageTimes& msPerStep,
   r.msPerStep = msPerStep;
   r.correctedParticles = corrected;
   r.clampedParticles = clamped;
+  r.parts = parts;
   return r;
 }
 
@@ -90,7 +91,7 @@ RunResult Simulation::run(const RunLimits& limits, RunOutput* output, ProgressSi
     ++loop.frames;
   };
   if (!resumed) {
-    const FrameRecord first = record(0, {}, {}, 0, 0);
+    const FrameRecord first = record(0, {}, {}, 0, 0, 1);
     const SolverParams& params = solver_->params();
     loop.energy.emplace(
         first.kineticEnergy + first.potentialEnergy,
@@ -109,13 +110,14 @@ RunResult Simulation::run(const RunLimits& limits, RunOutput* output, ProgressSi
       for (Index k = 0; k < K; ++k) loop.minAlpha[k] = std::min(loop.minAlpha[k], double(tr.minPredicted[k]));
       loop.corrected += tr.correctedParticles;
       loop.clamped += tr.negativeParticles;
+      loop.parts += solver_->lastPressure().substeps;
       const bool last = loop.done == total;
       if (loop.done % perFrame == 0 || last) {
         StageTimes mean = loop.frameSum;
         const double inv = 1.0 / double(loop.frameSteps);
         mean *= inv;
-        emit(record(loop.frames, mean, loop.minAlpha, loop.corrected * inv, loop.clamped * inv));
-        loop.corrected = loop.clamped = 0;
+        emit(record(loop.frames, mean, loop.minAlpha, loop.corrected * inv, loop.clamped * inv, loop.parts * inv));
+        loop.corrected = loop.clamped = loop.parts = 0;
         loop.frameSum = {};
         loop.frameSteps = 0;
         std::fill(loop.minAlpha.begin(), loop.minAlpha.end(), std::numeric_limits<double>::max());
@@ -171,6 +173,7 @@ void Simulation::saveState(ByteWriter& out, double wallSeconds) const {
   out.putVector(l.minAlpha);
   out.put(l.corrected);
   out.put(l.clamped);
+  out.put(l.parts);
   out.putVector(l.maxVolumeError);
   out.put<std::uint64_t>(l.warnings.size());
   for (const std::string& w : l.warnings) out.putString(w);
@@ -204,6 +207,7 @@ void Simulation::restore(ByteReader& in) {
   in.getInto(std::span<double>(l.minAlpha), "minimum fractions");
   l.corrected = in.get<double>();
   l.clamped = in.get<double>();
+  l.parts = in.get<double>();
   l.maxVolumeError.resize(K);
   in.getInto(std::span<double>(l.maxVolumeError), "volume errors");
   l.warnings.resize(in.getLength(8));

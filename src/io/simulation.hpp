@@ -59,7 +59,7 @@ struct RunLoop {
   std::uint64_t frameSteps = 0;       // steps since the last frame
   StageTimes frameSum, runSum;
   std::vector<double> minAlpha;   // per phase, over the frame's steps
-  double corrected = 0, clamped = 0;  // sums over the frame's steps
+  double corrected = 0, clamped = 0, parts = 0;  // sums over the frame's steps
   std::vector<double> maxVolumeError;
   std::vector<std::string> warnings;
   std::optional<EnergyWatch> energy;
@@ -107,7 +107,7 @@ class Simulation {
 
  private:
   FrameRecord record(std::uint64_t frame, const StageTimes& msPerStep, const std::vector<double>& minAlpha,
-                     double corrected, double clamped);
+                     double corrected, double clamped, double parts);
 
   void writeCheckpoint(RunOutput& output, double wallSeconds);
 

@@ -20,7 +20,7 @@ std::string StatsWriter::header(Index phases) {
     const std::string s = std::to_string(k);
     h += ",volume_" + s + ",volume_rel_error_" + s + ",min_alpha_" + s;
   }
-  h += ",ms_neighbors,ms_density,ms_momentum,ms_transport,ms_step,corrected_particles,clamped_particles,emitted,removed,ms_control";
+  h += ",ms_neighbors,ms_density,ms_momentum,ms_transport,ms_step,corrected_particles,clamped_particles,emitted,removed,ms_control,parts";
   return h;
 }
 
@@ -81,7 +81,7 @@ std::string StatsWriter::row(const FrameRecord& r) {
   out << std::setprecision(5) << ',' << r.msPerStep.neighbors << ',' << r.msPerStep.density << ','
       << r.msPerStep.momentum << ',' << r.msPerStep.transport << ',' << r.msPerStep.step << ',' << std::setprecision(6)
       << r.correctedParticles << ',' << r.clampedParticles << ',' << r.emitted << ',' << r.removed << ','
-      << std::setprecision(5) << r.msPerStep.control << '\n';
+      << std::setprecision(5) << r.msPerStep.control << ',' << std::setprecision(6) << r.parts << '\n';
   return out.str();
 }
 

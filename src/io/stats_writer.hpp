@@ -4,7 +4,7 @@
 //   kinetic_energy,potential_energy,
 //   then per phase k: volume_k,volume_rel_error_k,min_alpha_k,
 //   then ms_neighbors,ms_density,ms_momentum,ms_transport,ms_step,
-//   then corrected_particles,clamped_particles,emitted,removed,ms_control
+//   then corrected_particles,clamped_particles,emitted,removed,ms_control,parts
 // density error: rho_i / rho_m,i - 1 over the fluid particles (mean and max);
 // kinetic_energy = sum_i sum_k 1/2 m_k,i |u_k,i|^2 and potential_energy = sum_i sum_k m_k,i
 // (-g . (x_i - x_ref)), in J, with the phase masses m_k,i = alpha_k,i rho_k V0 and phase
@@ -21,7 +21,9 @@
 // negative (those the lambda correction acts on); clamped_particles: mean number per step of
 // particles with a negative fraction left for the clamp; emitted, removed: particles emitted so
 // far, and removed so far by sinks or for leaving the domain; ms_control: the part of
-// ms_momentum spent in the phase controls (scene `controls`).
+// ms_momentum spent in the phase controls (scene `controls`); parts: the mean number of parts a
+// step was taken in over the frame's steps (1 with WCSPH; DFSPH splits time.step by its CFL, so
+// its mean part is dt / parts).
 
 #include <cstdint>
 #include <string>
@@ -41,6 +43,7 @@ struct FrameRecord {
   StageTimes msPerStep;
   double correctedParticles = 0, clampedParticles = 0;
   Index emitted = 0, removed = 0;
+  double parts = 1;  // per step, over the frame's steps
 };
 
 class StatsWriter {

@@ -178,6 +178,7 @@ void MixtureSolver::stepHeld(const Vec3d& velocity) {
   // u_1 = -(1 - (alpha_0 - alpha_1)) u as printed would give a mixture velocity of
   // 2 alpha_1 (alpha_0 - alpha_1) u, against its own u_m = 0). The drift is then alpha_0 u_0.
   dt_ = params_.timeStep;  // a held step is never taken in parts
+  pressureReport_.substeps = 1;
   Stopwatch total;
   StageTimes t;
   {
