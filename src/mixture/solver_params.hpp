@@ -26,7 +26,7 @@ struct IncompressibleParams {
   double divergenceTolerance = 1e-3;  // mean max(0, dt D(rho / rho_m)/Dt)
   bool divergenceSolve = true;        // the divergence-free solve at the start of each step
   int maxIterations = 100;            // of each solve
-  double relaxation = 0.5;            // omega of the Jacobi updates
+  double relaxation = 0.7;            // omega of the Jacobi updates
   double warmStart = 0.8;             // a solve starts from this share of the last step's solution
   // The scene's step is taken in parts (counted again before each), so that in each a particle
   // moves at most cfl s and a phase drifts at most driftCfl s relative to it (s the spacing), and
