@@ -93,7 +93,7 @@ std::vector<double> lastColumn(const std::string& statsPath) {
   return values;
 }
 
-TEST(Cli, StatsCountThePartsOfASteps) {
+TEST(Cli, StatsCountThePartsOfTheSteps) {
   const std::string scene = writeScene("tiny.json", kTiny);
   const std::string wcsph = freshDir("tiny-wcsph"), dfsph = freshDir("tiny-dfsph");
   Outcome r = runProgram("run " + scene + " --out " + wcsph + " --quiet --steps 20");

@@ -99,7 +99,9 @@ void ParticleWalls::addForcesOf(const WallSampleView& walls, const NeighborList&
       friction ? addForcesWith<e, false, true>(walls, neighbors, policy, kernel, in, f)
                : addForcesWith<e, false, false>(walls, neighbors, policy, kernel, in, f);
   };
-  if (pressure_ == WallPressure::Extrapolated)
+  // Without pressure (p = 0, gravity 0) both variants give p_b = 0; the mirrored one skips the
+  // extrapolation's pass over the fluid neighbours.
+  if (pressure_ == WallPressure::Extrapolated && in.pressure)
     with(std::true_type{});
   else
     with(std::false_type{});

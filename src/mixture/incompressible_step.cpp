@@ -250,7 +250,7 @@ void MixtureSolver::computeViscousForces() {
   // Eq. 13 and 14 at zero pressure, and no pressure at the walls either.
   const auto p = store_.get(fields_.p);
   forEachParticle(policy_, store_.size(), [&](Index i) { p[i] = 0; });
-  computeForces(store_.get(fields_.fv), Vec3{}, false);
+  computeForces(store_.get(fields_.fv), false);
 }
 
 void MixtureSolver::solveDensity() {

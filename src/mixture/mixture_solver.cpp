@@ -134,7 +134,7 @@ StageTimes MixtureSolver::advance() {
   }
   {
     ScopedTimer s(t.momentum);
-    if (!incompressible) computeForces(store_.get(fields_.f), Vec3(params_.gravity), true);  // 4. Eq. 13, 14
+    if (!incompressible) computeForces(store_.get(fields_.f), true);  // 4. Eq. 13, 14
     updateVelocities();  // 5-6. Eq. 15, 16 (or the equilibrium drift)
     advect();            // 7.
   }
@@ -346,7 +346,7 @@ void MixtureSolver::computeDensityAndPressure() {
                   store_.get(fields_.p));
 }
 
-void MixtureSolver::computeForces(std::span<Vec3> f, const Vec3& gravity, bool wallAcceleration) {
+void MixtureSolver::computeForces(std::span<Vec3> f, bool pressure) {
   const FieldStore& s = store_;
   const Real h = kernel_.supportRadius();
   const Real epsH2 = Real(params_.epsilon) * h * h;
@@ -362,8 +362,9 @@ void MixtureSolver::computeForces(std::span<Vec3> f, const Vec3& gravity, bool w
                                 Real(params_.viscosity),
                                 Real(params_.wallViscosity),
                                 epsH2,
-                                gravity,
-                                wallAcceleration};
+                                pressure ? Vec3(params_.gravity) : Vec3{},
+                                pressure,
+                                pressure};
   walls_->addForces(policy_, kernel_, in, f);
 }
 
