@@ -47,6 +47,18 @@ TEST(Incompressible, ThreePhasesReachTheirTerminalDrift) {
   }
 }
 
+TEST(Incompressible, TheEquilibriumModelDriftsAsTheDynamicOne) {
+  // The equilibrium model keeps the viscous force apart for its drift, which reads the whole
+  // acceleration, the divergence solve's impulse with it (11.5 % too fast while that was left
+  // out); the dynamic model applies both to the phases before the density solve.
+  const TerminalDrift r =
+      measureTerminalDrift(DragIntegration::Implicit, true, {}, MixtureModel::Equilibrium, kDfsph);
+  for (std::size_t k = 0; k < 3; ++k) {
+    RecordProperty("measured_over_expected_" + std::to_string(k), std::to_string(r.measured[k] / r.expected[k]));
+    EXPECT_NEAR(r.measured[k] / r.expected[k], 1.0, 0.05) << "phase " << k;
+  }
+}
+
 TEST(Incompressible, SlipDecaysAtTheAnalyticRateAndMomentumIsKept) {
   // The free cube of WCSPH's check at its step: the drag's factor per step is the measure.
   // (One part per step: the factor is the step's.)

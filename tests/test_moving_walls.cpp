@@ -111,14 +111,20 @@ TEST(WallMotion, PeriodicMotionHasItsAnalyticVelocityAndAcceleration) {
   EXPECT_LT(distance(centripetal, r * (-w * w)), 1e-4);
 }
 
-TEST(MovingWalls, APaddlePushesTheFluidAlongItsMotion) {
+// With either pressure solver: DFSPH's divergence solve takes the moving samples' velocities
+// (c_i of mixture/pressure_solve.hpp), which no static wall has.
+class PaddleTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PaddleTest, APaddlePushesTheFluidAlongItsMotion) {
   // The paddle moves 2 cm along +x (then along -x) in 0.2 s; standing, it leaves the fluid at rest.
-  auto run = [](double dx) {
+  const bool dfsph = std::string(GetParam()) == "dfsph";
+  auto run = [&](double dx) {
     std::vector<std::string> set;
+    if (dfsph) set = {"model.pressure=dfsph", "time.cfl=null", "time.step=0.002"};
     if (dx != 0)
-      set = {"walls[1].motion={\"type\":\"keyframes\",\"interpolation\":\"linear\",\"keyframes\":[{\"time\":0},"
-             "{\"time\":0.2,\"translate\":[" +
-             std::to_string(dx) + ",0,0]}]}"};
+      set.push_back("walls[1].motion={\"type\":\"keyframes\",\"interpolation\":\"linear\",\"keyframes\":[{\"time\":0},"
+                    "{\"time\":0.2,\"translate\":[" +
+                    std::to_string(dx) + ",0,0]}]}");
     Simulation sim(test::sceneFromJson(kPaddle, set, "paddle"), "paddle");
     EXPECT_EQ(sim.solver().walls().moves(), dx != 0);
     EXPECT_EQ(sim.energyInput(), dx != 0);
@@ -134,6 +140,8 @@ TEST(MovingWalls, APaddlePushesTheFluidAlongItsMotion) {
   // Mirrored motion, mirrored momentum (the scene is symmetric about the paddle's plane).
   EXPECT_NEAR(-back.x, forth.x, 0.01 * forth.x);
 }
+INSTANTIATE_TEST_SUITE_P(MovingWalls, PaddleTest, ::testing::Values("wcsph", "dfsph"),
+                         [](const ::testing::TestParamInfo<const char*>& p) { return std::string(p.param); });
 
 TEST(MovingWalls, ATurningCanDragsItsFluidRoundOnlyWithFriction) {
   const Vec3d axis{0.06, 0, 0.06};

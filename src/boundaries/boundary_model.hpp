@@ -35,7 +35,8 @@ class BoundaryModel {
                           std::span<Real> ratio) const = 0;
   // Writes G_i = sum_b V_b grad W_ib and c_i = sum_b V_b v_b . grad W_ib over the samples b
   // each fluid particle sees (v_b their velocities): the walls' share of the rate of the
-  // density ratio is v_i . G_i - c_i (mixture/pressure_solve.hpp).
+  // density ratio is v_i . G_i - c_i (mixture/pressure_solve.hpp). c may be empty where no
+  // wall moves (c_i = 0).
   virtual void velocityGradients(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, ConstVec3ArrayView x,
                                  std::span<Vec3> G, std::span<Real> c) const = 0;
   // Adds the walls' pressure and viscous force per unit volume of the fluid particle.

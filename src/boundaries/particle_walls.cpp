@@ -68,13 +68,11 @@ void ParticleWalls::velocityGradients(const ExecutionPolicy& policy, const Cubic
         if (!vb.empty()) sc[t] += s * dot(vb[b], x_ib);
       });
       G[i] += laneSum(gx, gy, gz);
-      c[i] += laneSum(sc);
+      if (!vb.empty()) c[i] += laneSum(sc);
     });
   };
-  forEachParticle(policy, x.size(), [&](Index i) {
-    G[i] = Vec3{};
-    c[i] = 0;
-  });
+  forEachParticle(policy, x.size(), [&](Index i) { G[i] = Vec3{}; });
+  if (!c.empty()) forEachParticle(policy, x.size(), [&](Index i) { c[i] = 0; });
   add(particles_.view(), neighbors_);
   if (!moving_.empty()) add(moving_.view(), movingNeighbors_);
 }

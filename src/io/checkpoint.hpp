@@ -19,8 +19,9 @@
 namespace mixsph {
 
 // 2: the solver's state holds the last time step taken (DFSPH's parts). 3: the run's loop holds
-// the parts of the frame's steps (stats.csv's `parts`).
-inline constexpr std::uint32_t kCheckpointVersion = 3;
+// the parts of the frame's steps (stats.csv's `parts`). 4: DFSPH's fields (its pressure is the
+// state field p; no b_i, A_i or, with the dynamic model, viscous force of their own).
+inline constexpr std::uint32_t kCheckpointVersion = 4;
 
 struct CheckpointHeader {
   std::uint32_t version = kCheckpointVersion;

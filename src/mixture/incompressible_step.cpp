@@ -4,10 +4,13 @@
 //   2. the divergence-free solve: an impulse q (Pa s) that makes the velocities of the last step
 //      divergence-free where the fluid is at its rest density, applied to every phase by its
 //      own density (u_k += f(q) / rho_k, Eq. 15's pressure term as an impulse);
-//   3. the viscous forces (Eq. 14 and the walls') at those velocities;
+//   3. the viscous forces (Eq. 14 and the walls') at those velocities, applied to every phase by
+//      its own density (u_k += dt f_v / rho_k, Eq. 15's viscous term);
 //   4. the constant-density solve: the pressure p (Pa) with which the velocity of the step,
-//      v = u + dt (b (f_v + f(p)) + g), carries every particle to its rest density;
-//   5. the phase velocities from f = f_v + f(p) (Eq. 15, 16) as with WCSPH, then advection.
+//      v = u + dt (b f(p) + g), carries every particle to its rest density;
+//   5. the phase velocities from f = f(p) (Eq. 15, 16) as with WCSPH, then advection.
+// The equilibrium model's drift reads the mixture's whole acceleration: with it the impulse of 2
+// and the viscous force of 3 are kept as one force f_v, which 4 and 5 add to f(p).
 // Both solves are relaxed Jacobi that only add pressure where the fluid would be compressed
 // (Bender & Koschier's form), starting from a share (warm_start, 0.8) of the last step's
 // solution. Where a step leaves the fluid slightly expanded, its pressure then falls by a fifth
@@ -70,14 +73,24 @@ int relaxedJacobi(const ExecutionPolicy& policy, BlockReduction<double>& sum, In
 
 }  // namespace
 
+// The solves' scratch, in alphaNext's storage (K >= 2 values per particle, free from the
+// density ratio until the transport): the first n values hold b_i while the diagonal is summed
+// (prepareSolves) and then div_i, the next n the diagonal A_i.
+struct SolveScratch {
+  std::span<Real> first, diagonal;
+  SolveScratch(std::span<Real> alphaNext, Index n)
+      : first(alphaNext.first(std::size_t(n))), diagonal(alphaNext.subspan(std::size_t(n), std::size_t(n))) {}
+};
+
 // What both solves read and write: the spans, and f(pressure) of the fluid and the walls into f.
 struct MixtureSolver::SolveContext {
   const MixtureSolver& solver;
   ConstVec3ArrayView x;
-  std::span<const Real> rho, rhoM, b, A, wallFlux;
+  std::span<const Real> rho, rhoM, A, wallFlux;
+  InverseDensity b;
   std::span<const Vec3> wallGrad;
   std::span<Vec3> f, v;
-  std::span<Real> div;  // alphaNext, free until the transport
+  std::span<Real> div;
   Index n;
   BoundaryModel::ForceInputs walls;
 
@@ -88,13 +101,13 @@ struct MixtureSolver::SolveContext {
         x(std::as_const(s.store_).get(s.fields_.x)),
         rho(std::as_const(s.store_).get(s.fields_.rho)),
         rhoM(std::as_const(s.store_).get(s.fields_.rhoM)),
-        b(std::as_const(s.store_).get(s.fields_.invRho)),
-        A(std::as_const(s.store_).get(s.fields_.diagonal)),
-        wallFlux(std::as_const(s.store_).get(s.fields_.wallFlux)),
+        A(SolveScratch(s.store_.get(s.fields_.alphaNext), s.store_.size()).diagonal),
+        wallFlux(s.fields_.wallFlux.valid() ? std::as_const(s.store_).get(s.fields_.wallFlux) : std::span<const Real>{}),
+        b(s.inverseDensity()),
         wallGrad(std::as_const(s.store_).get(s.fields_.wallGrad)),
         f(s.store_.get(s.fields_.f)),
         v(s.store_.get(s.fields_.v)),
-        div(s.store_.get(s.fields_.alphaNext).first(std::size_t(s.store_.size()))),
+        div(SolveScratch(s.store_.get(s.fields_.alphaNext), s.store_.size()).first),
         n(s.store_.size()),
         walls{x,
               std::as_const(s.store_).get(s.fields_.u),
@@ -119,15 +132,23 @@ struct MixtureSolver::SolveContext {
   }
 };
 
+InverseDensity MixtureSolver::inverseDensity() const {
+  const FieldStore& s = store_;
+  return {s.get(fields_.alpha), phases_.restDensities(), s.get(fields_.rho), phases_.count(),
+          params_.model == MixtureModel::Dynamic};
+}
+
 void MixtureSolver::addIncompressibleFields() {
-  fields_.pSolve = store_.add<Real>("pSolve");
+  // The pressure p is the density solve's (a state field: its warm start); b_i, A_i and div_i
+  // live in alphaNext's storage (SolveScratch).
   fields_.qSolve = store_.add<Real>("qSolve");
-  fields_.invRho = store_.add<Real>("invRho", 1, FieldRole::Scratch);
-  fields_.diagonal = store_.add<Real>("diagonal", 1, FieldRole::Scratch);
-  fields_.fv = store_.add<Vec3>("fv", 1, FieldRole::Scratch);
+  // The dynamic model applies the viscous force to the phases before the density solve; the
+  // equilibrium model's drift reads the whole acceleration, so it keeps the viscous force and the
+  // divergence solve's impulse as one force to add to f.
+  if (params_.model != MixtureModel::Dynamic) fields_.fv = store_.add<Vec3>("fv", 1, FieldRole::Scratch);
   fields_.v = store_.add<Vec3>("v", 1, FieldRole::Scratch);
   fields_.wallGrad = store_.add<Vec3>("wallGrad", 1, FieldRole::Scratch);
-  fields_.wallFlux = store_.add<Real>("wallFlux", 1, FieldRole::Scratch);
+  if (walls_->moves()) fields_.wallFlux = store_.add<Real>("wallFlux", 1, FieldRole::Scratch);
   // The floor of A_i: half of b_i V0^2 sum_j |grad W_ij|^2 over a full cubic lattice of the
   // spacing. A droplet that barely touches the fluid has A_i -> 0, and its exact diagonal would give
   // it a pressure of order 1 / A_i that kicks it off. (transport_small.json as the tank settles: a
@@ -178,27 +199,17 @@ int MixtureSolver::substepCount(double rest) const {
 }
 
 void MixtureSolver::prepareSolves() {
-  const Index K = phases_.count();
-  const auto alpha = std::as_const(store_).get(fields_.alpha);
   const auto rho = std::as_const(store_).get(fields_.rho);
-  const auto b = store_.get(fields_.invRho);
-  const std::span<const Real> rhoK = phases_.restDensities();
-  const bool dynamic = params_.model == MixtureModel::Dynamic;
-  forEachParticle(policy_, store_.size(), [&](Index i) {
-    if (!dynamic) {
-      b[i] = Real(1) / rho[i];
-      return;
-    }
-    Real sum = 0;
-    for (Index k = 0; k < K; ++k) sum += alpha[std::size_t(i) * K + k] / rhoK[k];
-    b[i] = sum;
-  });
+  const SolveScratch scratch(store_.get(fields_.alphaNext), store_.size());
+  const auto b = scratch.first;
+  const InverseDensity invRho = inverseDensity();
+  forEachParticle(policy_, store_.size(), [&](Index i) { b[i] = invRho(i); });
   const FieldStore& s = store_;
   walls_->velocityGradients(policy_, kernel_, s.get(fields_.x), store_.get(fields_.wallGrad),
-                            store_.get(fields_.wallFlux));
-  const auto A = store_.get(fields_.diagonal);
+                            fields_.wallFlux.valid() ? store_.get(fields_.wallFlux) : std::span<Real>{});
+  const auto A = scratch.diagonal;
   computeSolveDiagonal(policy_, kernel_, Real(params_.restVolume()), neighbors_, s.get(fields_.x), rho,
-                       s.get(fields_.rhoM), s.get(fields_.invRho), s.get(fields_.wallGrad), A);
+                       s.get(fields_.rhoM), b, s.get(fields_.wallGrad), A);
   const Real floor = Real(jacobiFloor_);
   forEachParticle(policy_, store_.size(), [&](Index i) { A[i] = std::max(A[i], floor * b[i]); });
   const auto rhoM = s.get(fields_.rhoM);
@@ -214,7 +225,8 @@ void MixtureSolver::solveDivergence() {
   const auto uk = store_.get(fields_.uk);
   const auto q = store_.get(fields_.qSolve);
   const SolveContext c(*this, q, Vec3{}, /*impulse=*/true);
-  const auto rho = c.rho, rhoM = c.rhoM, b = c.b, A = c.A;
+  const auto rho = c.rho, rhoM = c.rhoM, A = c.A;
+  const InverseDensity b = c.b;
   const auto f = c.f, v = c.v;
   const auto div = c.div;
   const Index n = c.n;
@@ -227,30 +239,58 @@ void MixtureSolver::solveDivergence() {
       policy_, errorSum_, n, ip.maxIterations, ip.divergenceTolerance,
       [&] {
         c.force();
-        forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + f[i] * b[i]; });
+        forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + f[i] * b(i); });
         c.divergence();
       },
       [&](Index i) { return active(i) ? std::max(Real(0), div[i]) * dt : Real(0); },
       [&](Index i, Real r) { q[i] += omega * r / (dt * A[i]); });
+  pressureReport_.divergenceIterationsTotal += std::uint64_t(it);
+  if (fields_.fv.valid()) {
+    // The equilibrium model's drift reads the whole acceleration of the mixture: the impulse
+    // joins the part's force, as f(q) / dt, and the viscous force is added to it. (Applied to
+    // the velocities here, it was missing from that acceleration, and a column at rest drifted
+    // 11.5 % faster than its terminal drift.)
+    const auto fv = store_.get(fields_.fv);
+    const Real invDt = Real(1) / dt;
+    forEachParticle(policy_, n, [&](Index i) { fv[i] = f[i] * invDt; });
+    return;
+  }
   const Index K = phases_.count();
   const std::span<const Real> rhoK = phases_.restDensities();
-  const bool dynamic = params_.model == MixtureModel::Dynamic;
   forEachParticle(policy_, n, [&](Index i) {
     Vec3* w = &uk[std::size_t(i) * K];
-    if (dynamic)
-      for (Index k = 0; k < K; ++k) w[k] += f[i] / rhoK[k];
-    else
-      for (Index k = 0; k < K; ++k) w[k] += f[i] * b[i];
-    u[i] += f[i] * b[i];
+    for (Index k = 0; k < K; ++k) w[k] += f[i] / rhoK[k];
+    u[i] += f[i] * b(i);
   });
-  pressureReport_.divergenceIterationsTotal += std::uint64_t(it);
 }
 
 void MixtureSolver::computeViscousForces() {
   // Eq. 13 and 14 at zero pressure, and no pressure at the walls either.
-  const auto p = store_.get(fields_.p);
-  forEachParticle(policy_, store_.size(), [&](Index i) { p[i] = 0; });
-  computeForces(store_.get(fields_.fv), false);
+  if (fields_.fv.valid()) {
+    // The equilibrium model: into v, free until the density solve, then added to the divergence
+    // solve's impulse in fv (at the velocities before that impulse).
+    const auto fv = store_.get(fields_.fv), v = store_.get(fields_.v);
+    computeForces(v, false);
+    const bool impulse = params_.incompressible.divergenceSolve;
+    forEachParticle(policy_, store_.size(), [&](Index i) { fv[i] = impulse ? fv[i] + v[i] : v[i]; });
+    return;
+  }
+  // The dynamic model: Eq. 15's viscous term at once, each phase by its own density (the mixture
+  // by b_i); the density solve then predicts from these velocities, and f holds its pressure's
+  // force alone for the velocity update.
+  const auto f = store_.get(fields_.f);
+  computeForces(f, false);
+  const Index K = phases_.count();
+  const std::span<const Real> rhoK = phases_.restDensities();
+  const auto uk = store_.get(fields_.uk);
+  const auto u = store_.get(fields_.u);
+  const InverseDensity b = inverseDensity();
+  const Real dt = Real(dt_);
+  forEachParticle(policy_, store_.size(), [&](Index i) {
+    Vec3* w = &uk[std::size_t(i) * K];
+    for (Index k = 0; k < K; ++k) w[k] += f[i] / rhoK[k] * dt;
+    u[i] += f[i] * b(i) * dt;
+  });
 }
 
 void MixtureSolver::solveDensity() {
@@ -258,10 +298,11 @@ void MixtureSolver::solveDensity() {
   const Real dt = Real(dt_), omega = Real(ip.relaxation);
   const Vec3 g(params_.gravity);
   const auto u = std::as_const(store_).get(fields_.u);
-  const auto fv = std::as_const(store_).get(fields_.fv);
-  const auto p = store_.get(fields_.pSolve);
+  const auto fv = fields_.fv.valid() ? std::as_const(store_).get(fields_.fv) : std::span<const Vec3>{};
+  const auto p = store_.get(fields_.p);
   const SolveContext c(*this, p, g, /*impulse=*/false);
-  const auto rho = c.rho, rhoM = c.rhoM, b = c.b, A = c.A;
+  const auto rho = c.rho, rhoM = c.rhoM, A = c.A;
+  const InverseDensity b = c.b;
   const auto f = c.f, v = c.v;
   const auto div = c.div;
   const Index n = c.n;
@@ -273,16 +314,15 @@ void MixtureSolver::solveDensity() {
       policy_, errorSum_, n, ip.maxIterations, ip.densityTolerance,
       [&] {
         c.force();
-        forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + ((fv[i] + f[i]) * b[i] + g) * dt; });
+        if (fv.empty())
+          forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + (f[i] * b(i) + g) * dt; });
+        else
+          forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + ((fv[i] + f[i]) * b(i) + g) * dt; });
         c.divergence();
       },
       [&](Index i) { return std::max(Real(0), rho[i] / rhoM[i] + dt * div[i] - Real(1)); },
       [&](Index i, Real r) { p[i] += omega * r * invDt2 / A[i]; });
-  const auto pOut = store_.get(fields_.p);
-  forEachParticle(policy_, n, [&](Index i) {
-    f[i] += fv[i];
-    pOut[i] = p[i];
-  });
+  if (!fv.empty()) forEachParticle(policy_, n, [&](Index i) { f[i] += fv[i]; });
   pressureReport_.densityIterationsTotal += std::uint64_t(it);
 }
 

@@ -48,7 +48,8 @@ MixtureSolver::MixtureSolver(const SolverParams& params, PhaseTable phases, Init
   fields_.rhoM = store_.add<Real>("rhoM");
   fields_.id = store_.add<Index>("id");
   fields_.rho = store_.add<Real>("rho", 1, FieldRole::Scratch);
-  fields_.p = store_.add<Real>("p", 1, FieldRole::Scratch);
+  // DFSPH keeps the pressure from step to step: the density solve starts from a share of it.
+  fields_.p = store_.add<Real>("p", 1, params_.pressure == PressureSolver::Dfsph ? FieldRole::State : FieldRole::Scratch);
   fields_.f = store_.add<Vec3>("f", 1, FieldRole::Scratch);
   // With two phases the one drift per particle takes the force's storage: the velocity update
   // reads a particle's force before it writes its drift, and no one reads the force after.
@@ -253,7 +254,10 @@ void MixtureSolver::sortAndFindNeighbors() {
   const double h = params_.supportRadius();
   const Box keep{params_.domain.lo - Vec3d(h, h, h), params_.domain.hi + Vec3d(h, h, h)};
   walls_->moveTo(policy_, grid_, time());  // moving walls at t^n
-  sort_.sort(policy_, grid_, keep, std::as_const(store_).get(fields_.x), sinks_);
+  // The cells' keys in alphaNext's storage: it holds the fractions before the last transport,
+  // which nothing reads again.
+  sort_.sort(policy_, grid_, keep, std::as_const(store_).get(fields_.x), sinks_,
+             store_.scratchAs<Index>(fields_.alphaNext));
   if (sort_.removedCount() > 0) {
     // The removed particles' volumes, for the accounting (io/stats_writer.hpp), and who took them.
     const Index K = phases_.count();
@@ -350,13 +354,21 @@ void MixtureSolver::computeForces(std::span<Vec3> f, bool pressure) {
   const FieldStore& s = store_;
   const Real h = kernel_.supportRadius();
   const Real epsH2 = Real(params_.epsilon) * h * h;
+  // Without pressure the forces read zeros from alphaNext's storage, free until the transport
+  // (DFSPH keeps its pressure in p as the next solve's warm start).
+  std::span<const Real> p = s.get(fields_.p);
+  if (!pressure) {
+    const auto zero = store_.get(fields_.alphaNext).first(std::size_t(store_.size()));
+    forEachParticle(policy_, store_.size(), [&](Index i) { zero[i] = 0; });
+    p = zero;
+  }
   PairForceParams c{Real(params_.viscosity), epsH2, Real(params_.restVolume())};
-  computePairForces(policy_, kernel_, c, neighbors_, s.get(fields_.x), s.get(fields_.u), s.get(fields_.rho),
-                    s.get(fields_.p), s.get(fields_.rhoM), f);
+  computePairForces(policy_, kernel_, c, neighbors_, s.get(fields_.x), s.get(fields_.u), s.get(fields_.rho), p,
+                    s.get(fields_.rhoM), f);
   BoundaryModel::ForceInputs in{s.get(fields_.x),
                                 s.get(fields_.u),
                                 s.get(fields_.rho),
-                                s.get(fields_.p),
+                                p,
                                 s.get(fields_.rhoM),
                                 &neighbors_,
                                 Real(params_.viscosity),

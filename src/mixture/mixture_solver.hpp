@@ -30,6 +30,8 @@ struct InitialFluid {
   std::vector<Real> alpha;
 };
 
+struct InverseDensity;  // mixture/pressure_solve.hpp
+
 // The fluid particle fields. State fields travel with the particles through the sort.
 struct FluidFields {
   Vec3FieldId x;        // position (m), stored as three columns
@@ -40,20 +42,17 @@ struct FluidFields {
   FieldId<Index> id;    // stable particle id: 0..N0-1 at the start, then N0, N0+1, ... as emitted
   // Per step (scratch):
   FieldId<Real> rho;        // density estimate rho_i (Eq. 11)
-  FieldId<Real> p;          // pressure (Eq. 12)
+  FieldId<Real> p;          // pressure (Eq. 12); with DFSPH a state field, the density solve's warm start
   FieldId<Vec3> f;          // (F^p + F^v) / V_i
   FieldId<Vec3> drift;      // alpha_k u_mk of phases 0..K-2 (the last is minus their sum); f's storage if K = 2
   FieldId<Real> alphaNext;  // alpha^{n+1}, K per particle
   FieldId<Vec3> control;    // a^ctrl_k, K per particle; only once a control is added
   // model.pressure = "dfsph" only (mixture/incompressible_step.cpp):
-  FieldId<Real> pSolve;    // the density solve's pressure (Pa), its warm start for the next step
-  FieldId<Real> qSolve;    // the divergence solve's pressure impulse (Pa s), likewise
-  FieldId<Real> invRho;    // b_i, the inverse density the pressure force accelerates the mixture by
-  FieldId<Real> diagonal;  // A_i of the Jacobi updates
-  FieldId<Vec3> fv;        // the viscous force per unit volume
+  FieldId<Real> qSolve;    // the divergence solve's pressure impulse (Pa s), its warm start for the next step
+  FieldId<Vec3> fv;        // the viscous force per unit volume; the equilibrium model only
   FieldId<Vec3> v;         // the velocities the solves predict
   FieldId<Vec3> wallGrad;  // G_i = sum_b V_b grad W_ib
-  FieldId<Real> wallFlux;  // c_i = sum_b V_b v_b . grad W_ib
+  FieldId<Real> wallFlux;  // c_i = sum_b V_b v_b . grad W_ib; only with moving walls
 };
 
 // The parts of the steps and what the incompressible solves did (model.pressure = "dfsph").
@@ -176,9 +175,10 @@ class MixtureSolver {
   void addIncompressibleFields();
   void prepareSolves();         // b_i, G_i, c_i, A_i at the new positions
   void solveDivergence();       // the velocities divergence-free
-  void computeViscousForces();  // Eq. 14 and the walls' friction, into fv
+  void computeViscousForces();  // Eq. 14 and the walls' friction (dynamic: into u_k; equilibrium: fv)
   void solveDensity();          // the pressure that keeps the density at the rest density
   struct SolveContext;
+  InverseDensity inverseDensity() const;  // b_i of the solves
   double jacobiFloor_ = 0;  // A_i's floor per unit b_i: half of a full neighbourhood's
   std::span<const Vec3> controlAccelerations();  // a^ctrl for step 5, or empty
   std::optional<Vec3d> heldVelocity() const;     // the active prescribed velocity, weighted

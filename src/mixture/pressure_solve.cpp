@@ -67,7 +67,7 @@ void computeVelocityDivergence(const ExecutionPolicy& policy, const CubicSplineK
       const Real g = kernel.gradFactor(std::sqrt(squaredNorm(x_ij)));
       sum[t] += w * g * dot(vi - v[j], x_ij);
     });
-    div[i] = V0 * laneSum(sum) + dot(vi, wallGrad[i]) - wallFlux[i];
+    div[i] = V0 * laneSum(sum) + dot(vi, wallGrad[i]) - (wallFlux.empty() ? Real(0) : wallFlux[i]);
   });
 }
 

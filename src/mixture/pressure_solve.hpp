@@ -29,6 +29,20 @@
 
 namespace mixsph {
 
+// b_i of the header from the fractions, where it is read (no field of its own):
+// sum_k alpha_k / rho_k with the dynamic model, 1 / rho_i with the equilibrium one.
+struct InverseDensity {
+  std::span<const Real> alpha, rhoK, rho;
+  Index K;
+  bool dynamic;
+  Real operator()(Index i) const {
+    if (!dynamic) return Real(1) / rho[i];
+    Real sum = 0;
+    for (Index k = 0; k < K; ++k) sum += alpha[std::size_t(i) * K + k] / rhoK[k];
+    return sum;
+  }
+};
+
 // A_i of the header. `volume` is V_j = V0 rho_m,j / rho_j read as rho_m and rho; `wallGrad` is
 // G_i.
 void computeSolveDiagonal(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, Real V0,
@@ -42,7 +56,7 @@ void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel
                           std::span<const Real> rhoM, std::span<const Real> p, std::span<Vec3> f);
 
 // div_i of the velocities v, fluid and walls: the walls' share is v_i . G_i - c_i with
-// c_i = sum_b V_b v_b . grad W_ib (BoundaryModel::addVelocityGradients).
+// c_i = sum_b V_b v_b . grad W_ib (BoundaryModel::velocityGradients; empty where no wall moves).
 void computeVelocityDivergence(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, Real V0,
                                const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Vec3> v,
                                std::span<const Vec3> wallGrad, std::span<const Real> wallFlux, std::span<Real> div);

@@ -23,13 +23,15 @@ struct Box {
 
 class CellSort {
  public:
-  // Particles outside `domain` or inside one of the `drop` boxes (sinks) are removed.
+  // Particles outside `domain` or inside one of the `drop` boxes (sinks) are removed. The cells
+  // of the particles go into `keys` when it holds them all (storage the caller has free until
+  // the sort is done), into a buffer of the sort's own otherwise.
   void sort(const ExecutionPolicy& policy, const UniformGrid& grid, const Box& domain, ConstVec3ArrayView x,
-            std::span<const Box> drop = {});
+            std::span<const Box> drop = {}, std::span<Index> keys = {});
 
   // New particle i is old particle order()[i]; only particles inside the domain.
   std::span<const Index> order() const { return {order_.data(), kept_}; }
-  Index removedCount() const { return Index(key_.size()) - kept_; }
+  Index removedCount() const { return Index(order_.size()) - kept_; }
   // The old indices of the removed particles, in increasing order.
   std::span<const Index> removed() const { return {order_.data() + kept_, order_.size() - kept_}; }
   // Particles of cell c are [cellStart()[c], cellStart()[c+1]) in the new order.

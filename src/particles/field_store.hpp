@@ -8,6 +8,7 @@
 #include <cstring>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -60,6 +61,15 @@ class FieldStore {
   template <class T>
   std::span<const T> get(FieldId<T> id) const {
     return static_cast<const Field<T>&>(*fields_.at(id.slot)).span();
+  }
+  // A scratch field's storage as values of U, as many as it holds: for work done before the
+  // field is next written (the sort's cell keys, in the storage of the next fractions).
+  template <class U, class T>
+  std::span<U> scratchAs(FieldId<T> id) {
+    static_assert(std::is_trivially_copyable_v<U> && alignof(U) <= alignof(T));
+    FieldBase& f = *fields_.at(id.slot);
+    if (f.role != FieldRole::Scratch) throw std::logic_error("scratchAs: '" + f.name() + "' is a state field");
+    return {reinterpret_cast<U*>(f.storage()), f.sizeBytes() / sizeof(U)};
   }
   // A field looked up by name, or an invalid id (for tools that read a snapshot).
   template <class T>
