@@ -87,15 +87,20 @@ void ParticleWalls::addForcesOf(const WallSampleView& walls, const NeighborList&
                                 const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
                                 std::span<Vec3> f) const {
   // The variants chosen outside the loops, which a branch would keep from being vectorised.
+  // Without viscosity (DFSPH's solves) the loop reads neither the velocities nor the normals.
   const bool moving = !walls.velocity.empty(), friction = in.wallFriction > 0;
+  const bool viscous = in.viscosity != 0 || friction;
   auto with = [&](auto extrapolated) {
     constexpr bool e = decltype(extrapolated)::value;
-    if (moving)
-      friction ? addForcesWith<e, true, true>(walls, neighbors, policy, kernel, in, f)
-               : addForcesWith<e, true, false>(walls, neighbors, policy, kernel, in, f);
+    if (!viscous)
+      moving ? addForcesWith<e, true, false, false>(walls, neighbors, policy, kernel, in, f)
+             : addForcesWith<e, false, false, false>(walls, neighbors, policy, kernel, in, f);
+    else if (moving)
+      friction ? addForcesWith<e, true, true, true>(walls, neighbors, policy, kernel, in, f)
+               : addForcesWith<e, true, false, true>(walls, neighbors, policy, kernel, in, f);
     else
-      friction ? addForcesWith<e, false, true>(walls, neighbors, policy, kernel, in, f)
-               : addForcesWith<e, false, false>(walls, neighbors, policy, kernel, in, f);
+      friction ? addForcesWith<e, false, true, true>(walls, neighbors, policy, kernel, in, f)
+               : addForcesWith<e, false, false, true>(walls, neighbors, policy, kernel, in, f);
   };
   // Without pressure (p = 0, gravity 0) both variants give p_b = 0; the mirrored one skips the
   // extrapolation's pass over the fluid neighbours.
@@ -105,7 +110,7 @@ void ParticleWalls::addForcesOf(const WallSampleView& walls, const NeighborList&
     with(std::false_type{});
 }
 
-template <bool Extrapolated, bool Moving, bool Friction>
+template <bool Extrapolated, bool Moving, bool Friction, bool Viscous>
 void ParticleWalls::addForcesWith(const WallSampleView& walls, const NeighborList& neighbors,
                                   const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef,
                                   const ForceInputs& in, std::span<Vec3> f) const {
@@ -149,14 +154,16 @@ void ParticleWalls::addForcesWith(const WallSampleView& walls, const NeighborLis
         if (in.wallAcceleration) gb -= ab[b];
       const Real pb = std::max(Real(0), pBase + rhoi * dot(gb, xb[b] - xBase));
       Real s = -Vb[b] * (pi + pb);
-      // Eq. 14 against the sample with rho_j = rho_i and m_j = rho_m,i V_b, times rho_i for
-      // "per unit volume": free slip (eta, normal relative velocity) and friction (eta_w).
-      Vec3 u_ib = ui;
-      if constexpr (Moving) u_ib -= vb[b];
-      const Vec3 n{nb.x[b], nb.y[b], nb.z[b]};
-      Real damping = eta * std::min(dot(u_ib, n) * dot(n, x_ib), Real(0));  // normal approach
-      if constexpr (Friction) damping += etaW * std::min(dot(u_ib, x_ib), Real(0));
-      s += rhoMi * Vb[b] * damping / (r2 + in.epsH2);
+      if constexpr (Viscous) {
+        // Eq. 14 against the sample with rho_j = rho_i and m_j = rho_m,i V_b, times rho_i for
+        // "per unit volume": free slip (eta, normal relative velocity) and friction (eta_w).
+        Vec3 u_ib = ui;
+        if constexpr (Moving) u_ib -= vb[b];
+        const Vec3 n{nb.x[b], nb.y[b], nb.z[b]};
+        Real damping = eta * std::min(dot(u_ib, n) * dot(n, x_ib), Real(0));  // normal approach
+        if constexpr (Friction) damping += etaW * std::min(dot(u_ib, x_ib), Real(0));
+        s += rhoMi * Vb[b] * damping / (r2 + in.epsH2);
+      }
       s *= w * g;
       fx[t] += s * x_ib.x;
       fy[t] += s * x_ib.y;
