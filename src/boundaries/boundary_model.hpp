@@ -52,8 +52,8 @@ class BoundaryModel {
     // Whether p_b carries the body force of a moving wall's acceleration (-a_b) with gravity: not for
     // a pressure impulse (Pa s) or a force without pressure (DFSPH's divergence solve and viscous force).
     bool wallAcceleration = true;
-    // Whether p pushes at all: false for a force without pressure (p zero everywhere, DFSPH's
-    // viscous force), where extrapolating the zero pressure onto the samples would be wasted.
+    // Whether p pushes at all: false for a force without pressure (DFSPH's viscous force), where
+    // p is not read (it may be empty) and p_b is zero.
     bool pressure = true;
   };
   virtual void addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,

@@ -102,7 +102,7 @@ void ParticleWalls::addForcesOf(const WallSampleView& walls, const NeighborList&
       friction ? addForcesWith<e, false, true, true>(walls, neighbors, policy, kernel, in, f)
                : addForcesWith<e, false, false, true>(walls, neighbors, policy, kernel, in, f);
   };
-  // Without pressure (p = 0, gravity 0) both variants give p_b = 0; the mirrored one skips the
+  // Without pressure (p not read, gravity 0) the mirrored variant gives p_b = 0 and skips the
   // extrapolation's pass over the fluid neighbours.
   if (pressure_ == WallPressure::Extrapolated && in.pressure)
     with(std::true_type{});
@@ -123,7 +123,7 @@ void ParticleWalls::addForcesWith(const WallSampleView& walls, const NeighborLis
   forEachParticle(policy, in.x.size(), [&](Index i) {
     if (neighbors[i].empty()) return;
     const Vec3 xi = in.x[i], ui = in.u[i];
-    const Real pi = in.p[i], rhoi = in.rho[i], rhoMi = in.rhoM[i];
+    const Real pi = in.pressure ? in.p[i] : Real(0), rhoi = in.rho[i], rhoMi = in.rhoM[i];
     // The pressure and the point it is carried to the samples from (see the header).
     Real pBase = pi;
     Vec3 xBase = xi;

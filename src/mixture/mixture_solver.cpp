@@ -354,14 +354,9 @@ void MixtureSolver::computeForces(std::span<Vec3> f, bool pressure) {
   const FieldStore& s = store_;
   const Real h = kernel_.supportRadius();
   const Real epsH2 = Real(params_.epsilon) * h * h;
-  // Without pressure the forces read zeros from alphaNext's storage, free until the transport
-  // (DFSPH keeps its pressure in p as the next solve's warm start).
-  std::span<const Real> p = s.get(fields_.p);
-  if (!pressure) {
-    const auto zero = store_.get(fields_.alphaNext).first(std::size_t(store_.size()));
-    forEachParticle(policy_, store_.size(), [&](Index i) { zero[i] = 0; });
-    p = zero;
-  }
+  // Without pressure neither the pairs nor the walls read p (DFSPH keeps its pressure there as
+  // the next solve's warm start).
+  const std::span<const Real> p = pressure ? s.get(fields_.p) : std::span<const Real>{};
   PairForceParams c{Real(params_.viscosity), epsH2, Real(params_.restVolume())};
   computePairForces(policy_, kernel_, c, neighbors_, s.get(fields_.x), s.get(fields_.u), s.get(fields_.rho), p,
                     s.get(fields_.rhoM), f);

@@ -168,7 +168,7 @@ class MixtureSolver {
   void emitFluid();                  // step 0 (sources)
   void sortAndFindNeighbors();       // step 1
   void computeDensityAndPressure();  // steps 2-3
-  // Step 4 into f; without pressure (p zero everywhere): the viscous force alone, the walls'
+  // Step 4 into f; without pressure (p not read): the viscous force alone, the walls'
   // pressure carrying neither gravity nor a moving wall's acceleration.
   void computeForces(std::span<Vec3> f, bool pressure);
   // model.pressure = "dfsph" in place of steps 3-4 (mixture/incompressible_step.cpp):

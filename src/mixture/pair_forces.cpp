@@ -6,27 +6,31 @@
 
 namespace mixsph {
 
-void computePairForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, const PairForceParams& c,
-                       const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Vec3> u,
-                       std::span<const Real> rho, std::span<const Real> p, std::span<const Real> rhoM,
-                       std::span<Vec3> f) {
+namespace {
+
+template <bool Pressure>
+void pairForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, const PairForceParams& c,
+                const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Vec3> u, std::span<const Real> rho,
+                std::span<const Real> p, std::span<const Real> rhoM, std::span<Vec3> f) {
   const CubicSplineKernel kernel = kernelRef;  // a local copy stays in registers
   const Real twoEta = Real(2) * c.eta;
   forEachParticle(policy, x.size(), [&](Index i) {
     const Vec3 xi = x[i], ui = u[i];
-    const Real pi = p[i], rhoi = rho[i];
+    const Real pi = Pressure ? p[i] : Real(0), rhoi = rho[i];
     Real fpx[kLanes] = {}, fpy[kLanes] = {}, fpz[kLanes] = {};
     Real fvx[kLanes] = {}, fvy[kLanes] = {}, fvz[kLanes] = {};
     forEachNeighborLane(neighbors, i, [&](int t, Index j, Real w) {
       const Vec3 x_ij = xi - x[j];
       const Real r2 = squaredNorm(x_ij);
       const Real g = kernel.gradFactor(std::sqrt(r2));  // grad W = x_ij g
-      // Eq. 13: - V_j (p_i + p_j) grad W_ij, with V_j = m_j / rho_j, m_j = rho_m,j V0.
       const Real mj = rhoM[j] * c.V0;
-      const Real sp = -w * g * (mj / rho[j]) * (pi + p[j]);
-      fpx[t] += sp * x_ij.x;
-      fpy[t] += sp * x_ij.y;
-      fpz[t] += sp * x_ij.z;
+      if constexpr (Pressure) {
+        // Eq. 13: - V_j (p_i + p_j) grad W_ij, with V_j = m_j / rho_j, m_j = rho_m,j V0.
+        const Real sp = -w * g * (mj / rho[j]) * (pi + p[j]);
+        fpx[t] += sp * x_ij.x;
+        fpy[t] += sp * x_ij.y;
+        fpz[t] += sp * x_ij.z;
+      }
       // Eq. 14: Pi_ij > 0 for approaching particles, 0 for receding ones; m_j = rho_m,j V0.
       const Real ux = std::min(dot(ui - u[j], x_ij), Real(0));
       const Real Pi = -twoEta / (rhoi + rho[j]) * ux / (r2 + c.epsH2);
@@ -36,8 +40,23 @@ void computePairForces(const ExecutionPolicy& policy, const CubicSplineKernel& k
       fvz[t] += sv * x_ij.z;
     });
     // F^p / V_i needs no V_i; F^v / V_i = rho_i sum_j m_j Pi_ij grad W_ij (m_i / V_i = rho_i).
-    f[i] = laneSum(fpx, fpy, fpz) + laneSum(fvx, fvy, fvz) * rhoi;
+    if constexpr (Pressure)
+      f[i] = laneSum(fpx, fpy, fpz) + laneSum(fvx, fvy, fvz) * rhoi;
+    else
+      f[i] = laneSum(fvx, fvy, fvz) * rhoi;
   });
+}
+
+}  // namespace
+
+void computePairForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const PairForceParams& c,
+                       const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Vec3> u,
+                       std::span<const Real> rho, std::span<const Real> p, std::span<const Real> rhoM,
+                       std::span<Vec3> f) {
+  if (p.empty())
+    pairForces<false>(policy, kernel, c, neighbors, x, u, rho, p, rhoM, f);
+  else
+    pairForces<true>(policy, kernel, c, neighbors, x, u, rho, p, rhoM, f);
 }
 
 }  // namespace mixsph
