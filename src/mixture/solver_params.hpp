@@ -32,7 +32,7 @@ struct IncompressibleParams {
   // moves at most cfl s and a phase drifts at most driftCfl s relative to it (s the spacing), and
   // the explicit viscosity stays stable (dt <= h^2 / (4 eta)).
   double cfl = 0.4;
-  double driftCfl = 1.0;
+  double driftCfl = 2.0;
   int maxSubsteps = 1000;
 };
 
