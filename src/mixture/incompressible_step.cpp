@@ -86,10 +86,11 @@ struct SolveScratch {
 struct MixtureSolver::SolveContext {
   const MixtureSolver& solver;
   ConstVec3ArrayView x;
-  std::span<const Real> rho, rhoM, A, wallFlux;
+  std::span<const Real> rho, rhoM, wallFlux;
   InverseDensity b;
   std::span<const Vec3> wallGrad;
   std::span<Vec3> f, v;
+  SolveScratch scratch;
   std::span<Real> div;
   Index n;
   BoundaryModel::ForceInputs walls;
@@ -101,13 +102,13 @@ struct MixtureSolver::SolveContext {
         x(std::as_const(s.store_).get(s.fields_.x)),
         rho(std::as_const(s.store_).get(s.fields_.rho)),
         rhoM(std::as_const(s.store_).get(s.fields_.rhoM)),
-        A(SolveScratch(s.store_.get(s.fields_.alphaNext), s.store_.size()).diagonal),
-        wallFlux(s.fields_.wallFlux.valid() ? std::as_const(s.store_).get(s.fields_.wallFlux) : std::span<const Real>{}),
+        wallFlux(std::as_const(s.store_).getIfAdded(s.fields_.wallFlux)),
         b(s.inverseDensity()),
         wallGrad(std::as_const(s.store_).get(s.fields_.wallGrad)),
         f(s.store_.get(s.fields_.f)),
         v(s.store_.get(s.fields_.v)),
-        div(SolveScratch(s.store_.get(s.fields_.alphaNext), s.store_.size()).first),
+        scratch(s.store_.get(s.fields_.alphaNext), s.store_.size()),
+        div(scratch.first),
         n(s.store_.size()),
         walls{x,
               std::as_const(s.store_).get(s.fields_.u),
@@ -206,7 +207,7 @@ void MixtureSolver::prepareSolves() {
   forEachParticle(policy_, store_.size(), [&](Index i) { b[i] = invRho(i); });
   const FieldStore& s = store_;
   walls_->velocityGradients(policy_, kernel_, s.get(fields_.x), store_.get(fields_.wallGrad),
-                            fields_.wallFlux.valid() ? store_.get(fields_.wallFlux) : std::span<Real>{});
+                            store_.getIfAdded(fields_.wallFlux));
   const auto A = scratch.diagonal;
   computeSolveDiagonal(policy_, kernel_, Real(params_.restVolume()), neighbors_, s.get(fields_.x), rho,
                        s.get(fields_.rhoM), b, s.get(fields_.wallGrad), A);
@@ -222,10 +223,10 @@ void MixtureSolver::solveDivergence() {
   const IncompressibleParams& ip = params_.incompressible;
   const Real dt = Real(dt_), omega = Real(ip.relaxation);
   const auto u = store_.get(fields_.u);
-  const auto uk = store_.get(fields_.uk);
   const auto q = store_.get(fields_.qSolve);
   const SolveContext c(*this, q, Vec3{}, /*impulse=*/true);
-  const auto rho = c.rho, rhoM = c.rhoM, A = c.A;
+  const auto rho = c.rho, rhoM = c.rhoM;
+  const std::span<const Real> A = c.scratch.diagonal;
   const InverseDensity b = c.b;
   const auto f = c.f, v = c.v;
   const auto div = c.div;
@@ -257,6 +258,7 @@ void MixtureSolver::solveDivergence() {
   }
   const Index K = phases_.count();
   const std::span<const Real> rhoK = phases_.restDensities();
+  const auto uk = store_.get(fields_.uk);
   forEachParticle(policy_, n, [&](Index i) {
     Vec3* w = &uk[std::size_t(i) * K];
     for (Index k = 0; k < K; ++k) w[k] += f[i] / rhoK[k];
@@ -266,20 +268,19 @@ void MixtureSolver::solveDivergence() {
 
 void MixtureSolver::computeViscousForces() {
   // Eq. 13 and 14 at zero pressure, and no pressure at the walls either.
+  const auto f = store_.get(fields_.f);
+  computeForces(f, false);
   if (fields_.fv.valid()) {
-    // The equilibrium model: into v, free until the density solve, then added to the divergence
-    // solve's impulse in fv (at the velocities before that impulse).
-    const auto fv = store_.get(fields_.fv), v = store_.get(fields_.v);
-    computeForces(v, false);
+    // The equilibrium model: added to the divergence solve's impulse in fv (at the velocities
+    // before that impulse).
+    const auto fv = store_.get(fields_.fv);
     const bool impulse = params_.incompressible.divergenceSolve;
-    forEachParticle(policy_, store_.size(), [&](Index i) { fv[i] = impulse ? fv[i] + v[i] : v[i]; });
+    forEachParticle(policy_, store_.size(), [&](Index i) { fv[i] = impulse ? fv[i] + f[i] : f[i]; });
     return;
   }
   // The dynamic model: Eq. 15's viscous term at once, each phase by its own density (the mixture
   // by b_i); the density solve then predicts from these velocities, and f holds its pressure's
   // force alone for the velocity update.
-  const auto f = store_.get(fields_.f);
-  computeForces(f, false);
   const Index K = phases_.count();
   const std::span<const Real> rhoK = phases_.restDensities();
   const auto uk = store_.get(fields_.uk);
@@ -298,10 +299,11 @@ void MixtureSolver::solveDensity() {
   const Real dt = Real(dt_), omega = Real(ip.relaxation);
   const Vec3 g(params_.gravity);
   const auto u = std::as_const(store_).get(fields_.u);
-  const auto fv = fields_.fv.valid() ? std::as_const(store_).get(fields_.fv) : std::span<const Vec3>{};
+  const auto fv = std::as_const(store_).getIfAdded(fields_.fv);
   const auto p = store_.get(fields_.p);
   const SolveContext c(*this, p, g, /*impulse=*/false);
-  const auto rho = c.rho, rhoM = c.rhoM, A = c.A;
+  const auto rho = c.rho, rhoM = c.rhoM;
+  const std::span<const Real> A = c.scratch.diagonal;
   const InverseDensity b = c.b;
   const auto f = c.f, v = c.v;
   const auto div = c.div;
@@ -314,10 +316,10 @@ void MixtureSolver::solveDensity() {
       policy_, errorSum_, n, ip.maxIterations, ip.densityTolerance,
       [&] {
         c.force();
-        if (fv.empty())
-          forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + (f[i] * b(i) + g) * dt; });
-        else
-          forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + ((fv[i] + f[i]) * b(i) + g) * dt; });
+        forEachParticle(policy_, n, [&](Index i) {
+          const Vec3 fi = fv.empty() ? f[i] : fv[i] + f[i];
+          v[i] = u[i] + (fi * b(i) + g) * dt;
+        });
         c.divergence();
       },
       [&](Index i) { return std::max(Real(0), rho[i] / rhoM[i] + dt * div[i] - Real(1)); },

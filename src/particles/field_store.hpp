@@ -62,6 +62,15 @@ class FieldStore {
   std::span<const T> get(FieldId<T> id) const {
     return static_cast<const Field<T>&>(*fields_.at(id.slot)).span();
   }
+  // A field that is added only in some configurations: its values, or none where it was not added.
+  template <class T>
+  std::span<T> getIfAdded(FieldId<T> id) {
+    return id.valid() ? get(id) : std::span<T>{};
+  }
+  template <class T>
+  std::span<const T> getIfAdded(FieldId<T> id) const {
+    return id.valid() ? get(id) : std::span<const T>{};
+  }
   // A scratch field's storage as values of U, as many as it holds: for work done before the
   // field is next written (the sort's cell keys, in the storage of the next fractions).
   template <class U, class T>
