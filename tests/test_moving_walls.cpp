@@ -6,10 +6,12 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "boundaries/wall_motion.hpp"
 #include "core/error.hpp"
 #include "io/simulation.hpp"
+#include "mixture/diagnostics.hpp"
 #include "test_support.hpp"
 
 using namespace mixsph;
@@ -140,6 +142,41 @@ TEST_P(PaddleTest, APaddlePushesTheFluidAlongItsMotion) {
   // Mirrored motion, mirrored momentum (the scene is symmetric about the paddle's plane).
   EXPECT_NEAR(-back.x, forth.x, 0.01 * forth.x);
 }
+
+// The linear keyframes stop the paddle from 0.1 m/s within a step at 0.2 s, and the fluid that
+// followed it comes to rest against its back face. From then on nothing puts energy into the
+// closed tank: kinetic plus potential energy can only fall. Under DFSPH the pressure that stopped
+// the fluid once pushed on for steps after (the solves' warm start, never taken away), five times
+// the impulse the stop needed: the energy rose by 7.6e-3 J/kg over the next 10 ms and a sheet
+// rose up the back face, 339 particles faster than 0.3 m/s at 0.21 s (the fastest 0.77 m/s).
+// Measured now: WCSPH no rise, DFSPH 2.3e-4 J/kg (the first part after the stop, within the
+// solves' tolerance), the fastest particles 0.20 and 0.28 m/s (the impulse at the corner of the
+// face and the surface, falling back at once).
+TEST_P(PaddleTest, AnAbruptStopPutsNoEnergyIntoTheFluid) {
+  std::vector<std::string> set{"walls[1].motion={\"type\":\"keyframes\",\"interpolation\":\"linear\",\"keyframes\":["
+                               "{\"time\":0},{\"time\":0.2,\"translate\":[0.02,0,0]}]}"};
+  if (std::string(GetParam()) == "dfsph")
+    set.insert(set.end(), {"model.pressure=dfsph", "time.cfl=null", "time.step=0.002"});
+  Simulation sim(test::sceneFromJson(kPaddle, set, "paddle"), "paddle");
+  MixtureSolver& s = sim.solver();
+  while (s.time() < 0.2 - 1e-9) s.step();
+  s.step();  // the stop
+  const MixtureDiagnostics stopped = diagnose(s);
+  const double e1 = stopped.kineticEnergy + stopped.potentialEnergy;
+  double rise = 0, fastest = 0;
+  while (s.time() < 0.3 - 1e-9) {
+    s.step();
+    const MixtureDiagnostics d = diagnose(s);
+    rise = std::max(rise, (d.kineticEnergy + d.potentialEnergy - e1) / stopped.mass);
+    fastest = std::max(fastest, d.maxSpeed);
+  }
+  std::ostringstream r;
+  r << rise;
+  RecordProperty("energy_rise", r.str());
+  RecordProperty("fastest_after_stop", std::to_string(fastest));
+  EXPECT_LT(rise, 1e-3);
+}
+
 INSTANTIATE_TEST_SUITE_P(MovingWalls, PaddleTest, ::testing::Values("wcsph", "dfsph"),
                          [](const ::testing::TestParamInfo<const char*>& p) { return std::string(p.param); });
 

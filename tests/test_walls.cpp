@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <string>
 
 #include "experiments/walls.hpp"
@@ -74,6 +75,9 @@ TEST_P(RestTankTest, ATankFilledFromWallToWallStaysAtRest) {
   const RestTank r = measureRestTank(set, 1.0);
   RecordProperty("max_speed", std::to_string(r.maxSpeed));
   RecordProperty("max_pressure_rhogh", std::to_string(r.maxPressure));
+  std::ostringstream growth;
+  growth << r.energyGrowth;
+  RecordProperty("energy_growth", growth.str());
   EXPECT_LT(r.maxSpeed, 0.05);
   EXPECT_LT(r.maxPressure, 2.0);
   EXPECT_LT(r.maxEdgePressure, 2.0);

@@ -11,15 +11,18 @@
 //   5. the phase velocities from f = f(p) (Eq. 15, 16) as with WCSPH, then advection.
 // The equilibrium model's drift reads the mixture's whole acceleration: with it the impulse of 2
 // and the viscous force of 3 are kept as one force f_v, which 4 and 5 add to f(p).
-// Both solves are relaxed Jacobi that only add pressure where the fluid would be compressed
-// (Bender & Koschier's form), starting from a share (warm_start, 0.8) of the last step's
-// solution. Where a step leaves the fluid slightly expanded, its pressure then falls by a fifth
-// per step instead of to zero at once: a Jacobi that lets the pressure drop to zero wherever the
-// fluid is not compressed (a projected Jacobi) drops a column at rest into free fall whenever a
-// step leaves it 0.1 % expanded, and the column then bounces on its incompressibility at 0.05 to
+// Both solves are relaxed Jacobi that add pressure where the fluid would be compressed (Bender &
+// Koschier's form), starting from a share (warm_start, 0.8) of the last step's solution, and take
+// it away only where the fluid would be expanded by more than a band (release_expansion, 0.2 %).
+// Where a step leaves the fluid slightly expanded, its pressure then falls by a fifth per step
+// instead of to zero at once: a Jacobi that lets the pressure drop to zero wherever the fluid is
+// not compressed (a projected Jacobi) drops a column at rest into free fall whenever a step
+// leaves it 0.1 % expanded, and the column then bounces on its incompressibility at 0.05 to
 // 0.1 m/s (the tank of walls.cpp at dt = 1 ms: its mean pressure swinging between 0 and 5 times
 // the hydrostatic one; with this form it keeps the hydrostatic profile at the floor and at
-// mid-depth within 7 % and its mean vertical velocity below 1 mm/s).
+// mid-depth within 7 % and its mean vertical velocity below 1 mm/s). Beyond the band the
+// pressure goes: without that, the pressure that stopped an impact pushed on for steps after it,
+// five times the impulse the impact needed (tests/test_moving_walls.cpp, the paddle's stop).
 // The drag of Eq. 16 and the controls' accelerations (section 5) are not in the prediction: the
 // drag keeps the phases' momentum, and the divergence solve of the next step takes up what they
 // change of u.
@@ -54,21 +57,35 @@ double meanOver(const ExecutionPolicy& policy, BlockReduction<double>& sum, Inde
 }
 
 // The relaxed Jacobi of both solves. evaluate() applies the current pressures (forces, predicted
-// velocities, their divergence); residual(i) is then particle i's compression still to remove (>= 0),
-// and update(i, r) adds the pressure that removes a share of it. The loop stops after an evaluation
-// whose mean residual is within the tolerance, so that the pressures and the forces they give are
-// those of that evaluation, but not before one update: the tolerance is on the mean, and a
-// warm-started pressure left alone where a few particles are compressed decays by warm_start
-// every step (transport_small.json blew up at 0.48 s when the first evaluation could end the
-// solve). Returns the evaluations.
-template <class Evaluate, class Residual, class Update>
+// velocities, their divergence); error(i) is then particle i's compression still to remove where
+// positive, its expansion where negative. update(i, r) changes the pressure by the share omega of
+// what removes r: the whole compression, and of an expansion what exceeds the release band, so
+// that an impact's pressure goes once the impact has been stopped, while a fluid at rest keeps
+// the warm start's (release() below). The loop stops after an evaluation whose mean compression is
+// within the tolerance, so that the pressures and the forces they give are those of that
+// evaluation, but not before one update: the tolerance is on the mean, and a warm-started
+// pressure left alone where a few particles are compressed decays by warm_start every step
+// (transport_small.json blew up at 0.48 s when the first evaluation could end the solve).
+// Returns the evaluations.
+template <class Evaluate, class Error, class Update>
 int relaxedJacobi(const ExecutionPolicy& policy, BlockReduction<double>& sum, Index n, int maxIterations,
-                  double tolerance, Evaluate&& evaluate, Residual&& residual, Update&& update) {
+                  double tolerance, Evaluate&& evaluate, Error&& error, Update&& update) {
   for (int it = 1;; ++it) {
     evaluate();
-    if ((it >= 2 && meanOver(policy, sum, n, residual) <= tolerance) || it >= maxIterations) return it;
-    forEachParticle(policy, n, [&](Index i) { update(i, residual(i)); });
+    if ((it >= 2 && meanOver(policy, sum, n, [&](Index i) { return std::max(Real(0), error(i)); }) <= tolerance) ||
+        it >= maxIterations)
+      return it;
+    forEachParticle(policy, n, [&](Index i) { update(i, error(i)); });
   }
+}
+
+// What of error e an update removes: a compression whole, an expansion beyond the band only.
+// Without the band (a projected Jacobi) a column at rest that a step leaves 0.1 % expanded drops
+// into free fall (above); without any release the pressure that stopped an impact pushes on,
+// decaying by warm_start per step, five times the impulse the impact needed: a paddle stopped
+// from 0.1 m/s in a step threw a sheet up its back face at 0.77 m/s (docs/validation.md).
+inline Real release(Real e, Real band) {
+  return e > 0 ? e : std::min(Real(0), e + band);
 }
 
 }  // namespace
@@ -221,7 +238,7 @@ void MixtureSolver::prepareSolves() {
 
 void MixtureSolver::solveDivergence() {
   const IncompressibleParams& ip = params_.incompressible;
-  const Real dt = Real(dt_), omega = Real(ip.relaxation);
+  const Real dt = Real(dt_), omega = Real(ip.relaxation), band = Real(ip.releaseExpansion);
   const auto u = store_.get(fields_.u);
   const auto q = store_.get(fields_.qSolve);
   const SolveContext c(*this, q, Vec3{}, /*impulse=*/true);
@@ -243,8 +260,8 @@ void MixtureSolver::solveDivergence() {
         forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + f[i] * b(i); });
         c.divergence();
       },
-      [&](Index i) { return active(i) ? std::max(Real(0), div[i]) * dt : Real(0); },
-      [&](Index i, Real r) { q[i] += omega * r / (dt * A[i]); });
+      [&](Index i) { return active(i) ? div[i] * dt : Real(0); },
+      [&](Index i, Real e) { q[i] = std::max(Real(0), q[i] + omega * release(e, band) / (dt * A[i])); });
   pressureReport_.divergenceIterationsTotal += std::uint64_t(it);
   if (fields_.fv.valid()) {
     // The equilibrium model's drift reads the whole acceleration of the mixture: the impulse
@@ -296,7 +313,7 @@ void MixtureSolver::computeViscousForces() {
 
 void MixtureSolver::solveDensity() {
   const IncompressibleParams& ip = params_.incompressible;
-  const Real dt = Real(dt_), omega = Real(ip.relaxation);
+  const Real dt = Real(dt_), omega = Real(ip.relaxation), band = Real(ip.releaseExpansion);
   const Vec3 g(params_.gravity);
   const auto u = std::as_const(store_).get(fields_.u);
   const auto fv = std::as_const(store_).getIfAdded(fields_.fv);
@@ -322,8 +339,8 @@ void MixtureSolver::solveDensity() {
         });
         c.divergence();
       },
-      [&](Index i) { return std::max(Real(0), rho[i] / rhoM[i] + dt * div[i] - Real(1)); },
-      [&](Index i, Real r) { p[i] += omega * r * invDt2 / A[i]; });
+      [&](Index i) { return rho[i] / rhoM[i] + dt * div[i] - Real(1); },
+      [&](Index i, Real e) { p[i] = std::max(Real(0), p[i] + omega * release(e, band) * invDt2 / A[i]); });
   if (!fv.empty()) forEachParticle(policy_, n, [&](Index i) { f[i] += fv[i]; });
   pressureReport_.densityIterationsTotal += std::uint64_t(it);
 }

@@ -28,6 +28,9 @@ struct IncompressibleParams {
   int maxIterations = 100;            // of each solve
   double relaxation = 0.7;            // omega of the Jacobi updates
   double warmStart = 0.8;             // a solve starts from this share of the last step's solution
+  // Where an evaluation leaves the fluid expanded by more than this (relative density, or the
+  // relative expansion in a step), the update takes pressure away again, down to zero.
+  double releaseExpansion = 2e-3;
   // The scene's step is taken in parts (counted again before each), so that in each a particle
   // moves at most cfl s and a phase drifts at most driftCfl s relative to it (s the spacing), and
   // the explicit viscosity stays stable (dt <= h^2 / (4 eta)).

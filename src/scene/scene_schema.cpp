@@ -137,6 +137,16 @@ Object<Scene> buildSceneSchema() {
                       "pressure ratchets up).",
                .min = 0,
                .max = 0.95})
+      .number("release_expansion", &IncompressibleParams::releaseExpansion,
+              {.unit = "",
+               .doc = "Where an evaluation of a solve leaves the fluid expanded by more than this (1 - rho / rho_m "
+                      "after the step in the constant-density solve, the expansion over the step in the "
+                      "divergence-free one), its update takes pressure away again, down to zero: the pressure "
+                      "that stopped an impact does not go on pushing the fluid away after it. Within it, the "
+                      "warm start's pressure stays (1: never taken away).",
+               .min = 0,
+               .max = 1,
+               .minExclusive = true})
       .number("cfl", &IncompressibleParams::cfl,
               {.unit = "",
                .doc = "The scene's time step is taken in parts, counted again before each from the velocities, so "
