@@ -99,15 +99,23 @@ TEST(Cli, StatsCountThePartsOfTheSteps) {
   Outcome r = runProgram("run " + scene + " --out " + wcsph + " --quiet --steps 20");
   ASSERT_EQ(r.status, 0) << r.output;
   for (double parts : lastColumn(wcsph + "/stats.csv")) EXPECT_EQ(parts, 1.0);
-  // DFSPH at 5 ms steps, two per frame: the explicit viscosity (eta 0.05, h 0.02 m) allows parts of
-  // h^2 / (4 eta) = 2 ms at most, so every step takes at least three.
-  r = runProgram("run " + scene + " --out " + dfsph +
-                 " --quiet --set model.pressure=dfsph --set time.cfl=null --set time.step=0.005 "
-                 "--set time.end=0.05 --set time.frame_rate=100");
+  // DFSPH at 5 ms steps, two per frame: the explicit viscosity (eta 0.05, h 0.02 m) allows h^2 /
+  // (4 eta) = 2 ms at most. The equilibrium model's parts keep within it, so every step takes at
+  // least three; the dynamic model takes the viscous force in sub-steps within a part, so the
+  // viscosity does not set its parts (the fluid, falling from rest, moves less than cfl s in 5 ms).
+  const std::string dfsphRun = " --quiet --set model.pressure=dfsph --set time.cfl=null --set time.step=0.005 "
+                               "--set time.end=0.05 --set time.frame_rate=100";
+  r = runProgram("run " + scene + " --out " + dfsph + dfsphRun + " --set model.type=equilibrium");
   ASSERT_EQ(r.status, 0) << r.output;
   const std::vector<double> parts = lastColumn(dfsph + "/stats.csv");
   EXPECT_EQ(parts.size(), 5u);
   for (double p : parts) EXPECT_GE(p, 3.0);
+  const std::string dynamic = freshDir("tiny-dfsph-dynamic");
+  r = runProgram("run " + scene + " --out " + dynamic + dfsphRun);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::vector<double> dynamicParts = lastColumn(dynamic + "/stats.csv");
+  EXPECT_EQ(dynamicParts.size(), 5u);
+  for (double p : dynamicParts) EXPECT_LT(p, 3.0);
 }
 
 TEST(Cli, OverridesAndStepLimitsApply) {

@@ -149,9 +149,9 @@ TEST_P(PaddleTest, APaddlePushesTheFluidAlongItsMotion) {
 // the fluid once pushed on for steps after (the solves' warm start, never taken away), five times
 // the impulse the stop needed: the energy rose by 7.6e-3 J/kg over the next 10 ms and a sheet
 // rose up the back face, 339 particles faster than 0.3 m/s at 0.21 s (the fastest 0.77 m/s).
-// Measured now: WCSPH no rise, DFSPH 2.3e-4 J/kg (the first part after the stop, within the
-// solves' tolerance), the fastest particles 0.20 and 0.28 m/s (the impulse at the corner of the
-// face and the surface, falling back at once).
+// Measured now: WCSPH no rise, DFSPH 4.8e-4 J/kg (just after the stop, within the solves'
+// tolerance), the fastest particles 0.20 and 0.23 m/s (the impulse at the corner of the face and
+// the surface, falling back at once).
 TEST_P(PaddleTest, AnAbruptStopPutsNoEnergyIntoTheFluid) {
   std::vector<std::string> set{"walls[1].motion={\"type\":\"keyframes\",\"interpolation\":\"linear\",\"keyframes\":["
                                "{\"time\":0},{\"time\":0.2,\"translate\":[0.02,0,0]}]}"};

@@ -29,6 +29,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "mixture/mixture_solver.hpp"
@@ -208,10 +209,9 @@ int MixtureSolver::substepCount(double rest) const {
         return r;
       },
       [](double a, double b) { return std::max(a, b); });
-  // Explicit viscosity: a column at rest blew up at 0.5 h^2 / eta and stayed at 0.25 (docs/performance.md,
-  // the attempts before), kept at the latter.
-  const double h = params_.supportRadius(), eta = std::max(params_.viscosity, params_.wallViscosity);
-  const double viscous = eta > 0 ? eta / (0.25 * h * h) : 0;
+  // Explicit viscosity: the dynamic model takes it in sub-steps of its own (computeViscousForces);
+  // the equilibrium model's parts keep within its bound.
+  const double viscous = params_.model == MixtureModel::Dynamic ? 0 : 1 / viscousStepBound();
   const double parts = std::ceil(rest * std::max(rate, viscous) * (1 - 1e-12));
   return int(std::clamp(parts, 1.0, double(ip.maxSubsteps)));
 }
@@ -283,6 +283,13 @@ void MixtureSolver::solveDivergence() {
   });
 }
 
+double MixtureSolver::viscousStepBound() const {
+  // A column at rest blew up at 0.5 h^2 / eta and stayed at 0.25 (docs/performance.md, the
+  // attempts before), kept at the latter. eta: the larger of the fluid's and the walls' friction.
+  const double h = params_.supportRadius(), eta = std::max(params_.viscosity, params_.wallViscosity);
+  return eta > 0 ? 0.25 * h * h / eta : std::numeric_limits<double>::infinity();
+}
+
 void MixtureSolver::computeViscousForces() {
   // Eq. 13 and 14 at zero pressure, and no pressure at the walls either.
   const auto f = store_.get(fields_.f);
@@ -297,18 +304,25 @@ void MixtureSolver::computeViscousForces() {
   }
   // The dynamic model: Eq. 15's viscous term at once, each phase by its own density (the mixture
   // by b_i); the density solve then predicts from these velocities, and f holds its pressure's
-  // force alone for the velocity update.
+  // force alone for the velocity update. A part longer than the explicit viscosity's bound takes
+  // it in equal sub-steps within the bound, each from the velocities the one before left (the
+  // positions stay: it only smooths the velocities), so that viscous fluid (unmixing.json's glass
+  // walls, wall_viscosity 0.4: 62.5 us) does not set the part.
   const Index K = phases_.count();
   const std::span<const Real> rhoK = phases_.restDensities();
   const auto uk = store_.get(fields_.uk);
   const auto u = store_.get(fields_.u);
   const InverseDensity b = inverseDensity();
-  const Real dt = Real(dt_);
-  forEachParticle(policy_, store_.size(), [&](Index i) {
-    Vec3* w = &uk[std::size_t(i) * K];
-    for (Index k = 0; k < K; ++k) w[k] += f[i] / rhoK[k] * dt;
-    u[i] += f[i] * b(i) * dt;
-  });
+  const int substeps = int(std::max(1.0, std::ceil(dt_ / viscousStepBound() * (1 - 1e-12))));
+  const Real dt = Real(dt_ / substeps);
+  for (int step = 0; step < substeps; ++step) {
+    if (step > 0) computeForces(f, false);
+    forEachParticle(policy_, store_.size(), [&](Index i) {
+      Vec3* w = &uk[std::size_t(i) * K];
+      for (Index k = 0; k < K; ++k) w[k] += f[i] / rhoK[k] * dt;
+      u[i] += f[i] * b(i) * dt;
+    });
+  }
 }
 
 void MixtureSolver::solveDensity() {

@@ -175,6 +175,7 @@ class MixtureSolver {
   void addIncompressibleFields();
   void prepareSolves();         // b_i, G_i, c_i, A_i at the new positions
   void solveDivergence();       // the velocities divergence-free
+  double viscousStepBound() const;  // the explicit viscosity's largest stable step (s)
   void computeViscousForces();  // Eq. 14 and the walls' friction (dynamic: into u_k; equilibrium: fv)
   void solveDensity();          // the pressure that keeps the density at the rest density
   struct SolveContext;

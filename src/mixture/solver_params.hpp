@@ -32,8 +32,9 @@ struct IncompressibleParams {
   // relative expansion in a step), the update takes pressure away again, down to zero.
   double releaseExpansion = 2e-3;
   // The scene's step is taken in parts (counted again before each), so that in each a particle
-  // moves at most cfl s and a phase drifts at most driftCfl s relative to it (s the spacing), and
-  // the explicit viscosity stays stable (dt <= h^2 / (4 eta)).
+  // moves at most cfl s and a phase drifts at most driftCfl s relative to it (s the spacing). The
+  // explicit viscosity stays stable (dt <= h^2 / (4 eta)): in sub-steps within a part with the
+  // dynamic model, by shorter parts with the equilibrium model.
   double cfl = 0.4;
   double driftCfl = 2.0;
   int maxSubsteps = 1000;

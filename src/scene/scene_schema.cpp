@@ -150,8 +150,10 @@ Object<Scene> buildSceneSchema() {
       .number("cfl", &IncompressibleParams::cfl,
               {.unit = "",
                .doc = "The scene's time step is taken in parts, counted again before each from the velocities, so "
-                      "that every particle moves at most this many particle spacings in each (and the explicit "
-                      "viscosity stays stable, dt <= h^2 / (4 eta)).",
+                      "that every particle moves at most this many particle spacings in each. The explicit "
+                      "viscosity stays stable, dt <= h^2 / (4 eta) with eta the larger of `viscosity` and "
+                      "`wall_viscosity`: the dynamic model takes it in sub-steps of its own within a longer part, "
+                      "the equilibrium model's parts keep within it.",
                .min = 0,
                .max = 2,
                .minExclusive = true})
