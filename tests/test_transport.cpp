@@ -273,6 +273,73 @@ TEST(PhaseTransport, LambdaCorrectionKeepsFractionsNonNegativeAndVolumeExact) {
   EXPECT_GT(std::abs(v2[0] - v0[0]), 1e-3 * v0[0]);
 }
 
+namespace {
+
+// Fronts as in a splash: two phases separating, each particle pure (either phase) or mixed,
+// drifting apart at dt |u_mk| / s up to about 0.3 per step.
+Block separatingBlock(std::uint32_t seed) {
+  Block b(10, 2, seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (Index i = 0; i < b.size(); ++i) {
+    const double r = u(rng);
+    const Real a0 = r < 0.1 ? Real(0) : r < 0.2 ? Real(1) : Real(u(rng) * u(rng));
+    b.alpha[2 * i] = a0;
+    b.alpha[2 * i + 1] = 1 - a0;
+    // alpha_0 u_m0 with u_m0 = (1 - alpha_0) w: the light phase rises where it is mixed.
+    b.drift[i] = Vec3(Real(0.3 * (u(rng) - 0.5)), Real(3), Real(0.3 * (u(rng) - 0.5))) * (a0 * (1 - a0));
+  }
+  return b;
+}
+
+}  // namespace
+
+TEST(PhaseTransport, LambdaCorrectionLeavesOnlyRoundOffToTheClampAndPredictsEmptiedParticlesExactly) {
+  const Real tolerance = Real(1e-9);
+  auto worstDifference = [](const std::vector<Real>& a, const std::vector<Real>& b) {
+    double worst = 0;
+    for (std::size_t q = 0; q < a.size(); ++q) worst = std::max(worst, double(std::abs(a[q] - b[q])));
+    return worst;
+  };
+  unsigned tolerantRounds = 0, exactRounds = 0;
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    Block b = separatingBlock(seed);
+    const TransportInputs in = b.inputs(Real(1e-3), 0);
+    std::vector<Real> raw(b.alpha.size());
+    predictUnscaled({}, in, raw);
+    EXPECT_LT(*std::min_element(raw.begin(), raw.end()), Real(-0.01));  // the test is a real one
+    for (const bool keep : {true, false}) {
+      // Up to 20 rounds: corrected until no prediction is below -tolerance, against chasing
+      // every negative, which the incremental sums keep leaving within round-off of zero.
+      LambdaCorrection tolerant(20, keep, tolerance), exact(20, keep, 0);
+      std::vector<Real> a(b.alpha.size()), c(b.alpha.size());
+      TransportReport ra, rc;
+      tolerant.predict({}, in, a, ra);
+      exact.predict({}, in, c, rc);
+      EXPECT_GE(*std::min_element(a.begin(), a.end()), -tolerance) << seed << ", keep " << keep;
+      EXPECT_LT(ra.iterations, 20u) << seed << ", keep " << keep;
+      tolerantRounds += ra.iterations;
+      exactRounds += rc.iterations;
+      EXPECT_LT(worstDifference(a, c), 1e-6) << seed << ", keep " << keep;
+      // The paper's two rounds give the same with and without the tolerance.
+      LambdaCorrection paperTolerant(2, keep, tolerance), paperExact(2, keep, 0);
+      paperTolerant.predict({}, in, a, ra);
+      paperExact.predict({}, in, c, rc);
+      EXPECT_LT(worstDifference(a, c), 1e-6) << seed << ", keep " << keep;
+      // A particle whose lambda fell to zero exchanges nothing: its prediction is alpha^n to the
+      // bit (not alpha^n plus the round-off of the sums that took its fluxes back).
+      int emptied = 0;
+      for (Index i = 0; i < in.x.size(); ++i) {
+        if (paperTolerant.lambda()[i] != Real(0)) continue;
+        ++emptied;
+        for (Index k = 0; k < 2; ++k) EXPECT_EQ(a[std::size_t(i) * 2 + k], b.alpha[std::size_t(i) * 2 + k]);
+      }
+      EXPECT_GT(emptied, 50) << "pure particles lose a phase they do not hold: " << seed;
+    }
+  }
+  EXPECT_LT(2 * tolerantRounds, exactRounds) << "chasing round-off takes rounds";
+}
+
 TEST(PhaseTransport, OldFixDropsPairsSymmetricallyButCanStillGoNegative) {
   Block b = stressedBlock();
   const auto v0 = b.volumes(b.alpha);

@@ -31,9 +31,10 @@ const std::vector<std::string> kSize{"particles.spacing=0.02", "fluid[0].max=[0.
                                      "domain.max=[0.52,0.4,0.2]", "walls[0].max=[0.52,0.4,0.2]", "time.end=0.5"};
 #endif
 
-Scene threePhases(const std::string& correction) {
+Scene threePhases(const std::string& correction, const std::string& more = {}) {
   std::vector<std::string> set = kSize;
   set.insert(set.end(), {"model.transport.correction=" + correction, "output.formats=[]"});
+  if (!more.empty()) set.push_back(more);
   return test::sceneFile("scenes/transport_three_phases.json", set);
 }
 
@@ -64,12 +65,20 @@ void expectTheLimiterKeepsEveryPhase() {
   ::testing::Test::RecordProperty("limiter_min_alpha", sci(limiter.minPredicted));
   EXPECT_LE(limiter.volumeError, 1e-6);
   EXPECT_GE(limiter.minPredicted, -1e-6);
-  // The scene is a test: two rounds of the paper's correction leave negatives for the clamp.
+  // The scene is a test: two rounds of the paper's correction, which corrects every negative
+  // however small (negative_tolerance 0), leave negatives for the clamp.
+  const Outcome paper = run(threePhases("lambda", "model.transport.negative_tolerance=0"));
+  ::testing::Test::RecordProperty("paper_lambda_volume_error", sci(paper.volumeError));
+  ::testing::Test::RecordProperty("paper_lambda_min_alpha", sci(paper.minPredicted));
+  EXPECT_GT(paper.volumeError, 10 * std::max(limiter.volumeError, 1e-7));
+  EXPECT_LT(paper.minPredicted, -1e-5);
+  // So do they with the default tolerance (after a round, what is within 1e-9 of zero goes to
+  // the clamp). Volume lost: at reduced size 1.6e-6 against 9.6e-6 without the tolerance, at full
+  // length 1.2e-2 against 9.5e-3; with three phases neither is a remedy, the limiter is.
   const Outcome lambda = run(threePhases("lambda"));
   ::testing::Test::RecordProperty("lambda_volume_error", sci(lambda.volumeError));
   ::testing::Test::RecordProperty("lambda_min_alpha", sci(lambda.minPredicted));
-  EXPECT_GT(lambda.volumeError, 10 * std::max(limiter.volumeError, 1e-7));
-  EXPECT_LT(lambda.minPredicted, -1e-4);
+  EXPECT_LT(lambda.minPredicted, -1e-6);
 }
 
 }  // namespace

@@ -95,6 +95,14 @@ Object<Scene> buildSceneSchema() {
                       "renormalise."})
       .integer("max_iterations", &TransportParams::maxIterations,
                {.doc = "Lambda updates per step (the paper's max_iter).", .min = 0, .max = 100})
+      .number("negative_tolerance", &TransportParams::negativeTolerance,
+              {.unit = "",
+               .doc = "Lambda: after a round, a particle is corrected again only where a predicted fraction is "
+                      "below minus this; one within it is left to the clamp. In transport.json's splash a round "
+                      "leaves every prediction below zero within 1e-11 of it (the round-off of its sums), and "
+                      "another round over them and their neighbours would cost a pass over most pairs (0: "
+                      "correct every negative, as the paper). The first prediction's negatives are all corrected.",
+               .min = 0})
       .boolean("keep_fluxes", &TransportParams::keepFluxes,
                {.doc = "Lambda: evaluate the pairs' fluxes again in each correction (the default), or keep them "
                        "from the first prediction, in 16 bits (about 60 B more per particle; the transport is about "

@@ -85,13 +85,17 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
   } else {
     predictUnscaled(policy, in, alphaNext, negative_);
   }
-  // The negative particles, in increasing order (the same for any thread count).
-  auto collectNegatives = [&] {
+  // The particles to correct, in increasing order (the same for any thread count): after the
+  // first prediction every negative one, after a round those below -tolerance (the header).
+  auto collectNegatives = [&](Real tolerance) {
     negativeList_.clear();
-    for (Index i = 0; i < n; ++i)
-      if (negative_[i]) negativeList_.push_back(i);
+    for (Index i = 0; i < n; ++i) {
+      if (!negative_[i]) continue;
+      const Real* pred = &alphaNext[std::size_t(i) * K];
+      if (*std::min_element(pred, pred + K) < -tolerance) negativeList_.push_back(i);
+    }
   };
-  collectNegatives();
+  collectNegatives(0);
   report.correctedParticles = Index(negativeList_.size());
 
   const Real* lambda = lambda_.data();
@@ -118,6 +122,13 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
     auto repredict = [&](auto KC, Index i) {
       constexpr Index kc = decltype(KC)::value;
       Real* pred = &alphaNext[std::size_t(i) * K];
+      if (lambda[i] == Real(0)) {
+        // Every pair of i is scaled by min(0, lambda_j) = 0: its prediction is alpha^n, exactly
+        // (the incremental sum would leave it within round-off of that, perhaps below zero).
+        std::copy_n(&in.alpha[std::size_t(i) * K], K, pred);
+        negative_[i] = 0;
+        return;
+      }
       if (keepFluxes_)
         negative_[i] = correctPrediction<kc, true>(in, kernel, i, lambda, before, updated,
                                                    fluxes_.data() + pairFluxSlot(neighbors, i) * (K - 1), pred);
@@ -134,7 +145,7 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
       lambdaBefore_[i] = lambda_[i];
       updated_[i] = 0;
     });
-    collectNegatives();
+    collectNegatives(tolerance_);
   }
 }
 

@@ -3,11 +3,19 @@
 // lambda_i in [0, 1]; a pair's fluxes are scaled by lambda_ij = min(lambda_i, lambda_j).
 //
 //   lambda = 1; predict alpha~ (Eq. 20)
-//   repeat up to maxIterations times, while some alpha~ is negative:
+//   repeat up to maxIterations times, while some alpha~ is negative (after the first round:
+//   below -tolerance):
 //       lambda_i *= min_{k: alpha~_k,i < 0} alpha^n_k,i / (alpha^n_k,i - alpha~_k,i)   (Eq. 21)
 //       predict again with the new lambdas
 //
-// so the final prediction is made with the last lambdas.
+// so the final prediction is made with the last lambdas. A particle whose lambda is 0 exchanges
+// nothing: its prediction is alpha^n exactly (summed, it came out within round-off of it, often
+// below zero). After a round, a prediction within the tolerance (1e-9) of zero is left to the
+// clamp: in transport.json's splash (0.5 s) a round leaves 757 particles below zero, the lowest
+// at -8e-12, the round-off of its sums, and another round over them and their neighbours would
+// cost a pass over most pairs to chase it. The first prediction's negatives are corrected however
+// small: they are real (traces of a phase drifting out of a nearly pure particle), and leaving
+// those within 1e-9 to the clamp raised transport.json's volume error from 1.9e-8 to 1.3e-7.
 //
 // A new prediction is the last one plus a sum over the pairs whose lambda_ij changed:
 // alpha~_i += dt sum_j (lambda_ij' - lambda_ij) T_ij, over the groups of neighbours in which
@@ -36,8 +44,8 @@ class LambdaCorrection final : public TransportScheme {
   // 2 bytes a flux instead of 4 (the correction's largest buffer), with float's range.
   using KeptFlux = BFloat16;
 
-  explicit LambdaCorrection(int maxIterations, bool keepFluxes = false)
-      : maxIterations_(maxIterations), keepFluxes_(keepFluxes) {}
+  explicit LambdaCorrection(int maxIterations, bool keepFluxes = false, Real tolerance = Real(1e-9))
+      : maxIterations_(maxIterations), keepFluxes_(keepFluxes), tolerance_(tolerance) {}
   void predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
                TransportReport& report) override;
 
@@ -49,6 +57,7 @@ class LambdaCorrection final : public TransportScheme {
  private:
   int maxIterations_;
   bool keepFluxes_;
+  Real tolerance_;
   std::vector<Real> lambda_, lambdaBefore_;
   std::vector<KeptFlux> fluxes_;
   // Per particle: whether a fraction is negative, whether lambda was updated this round, and

@@ -19,6 +19,9 @@ struct TransportParams {
   // do not (docs/validation.md, correction); scenes that reproduce the paper name `lambda`.
   TransportCorrection correction = TransportCorrection::Limiter;
   int maxIterations = 2;    // lambda updates per step (the paper's max_iter = 2), 0..100
+  // lambda: a particle is corrected where a prediction falls below -negativeTolerance; one
+  // within it is left to the clamp (what a round's incremental sums leave, about 1e-10).
+  double negativeTolerance = 1e-9;
   bool keepFluxes = false;  // lambda: keep the first prediction's fluxes (memory) or evaluate them again
   // Phase volume that moves into a particle brings its phase velocity (momentum_carry.hpp):
   // the u_k . grad u_k term the paper drops, in donor-cell form. Off by default, the paper's
