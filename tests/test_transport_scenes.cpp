@@ -73,8 +73,9 @@ void expectTheLimiterKeepsEveryPhase() {
   EXPECT_GT(paper.volumeError, 10 * std::max(limiter.volumeError, 1e-7));
   EXPECT_LT(paper.minPredicted, -1e-5);
   // So do they with the default tolerance (after a round, what is within 1e-9 of zero goes to
-  // the clamp). Volume lost: at reduced size 1.6e-6 against 9.6e-6 without the tolerance, at full
-  // length 1.2e-2 against 9.5e-3; with three phases neither is a remedy, the limiter is.
+  // the clamp). Volume lost: at reduced size 1.6e-6 against 9.6e-6 without the tolerance (the
+  // lowest fraction -3.0e-5 against -1.2e-4; main's code before the change: 2.5e-5 and -2.4e-4),
+  // at full length 1.2e-2 against 9.5e-3. With three phases neither is a remedy, the limiter is.
   const Outcome lambda = run(threePhases("lambda"));
   ::testing::Test::RecordProperty("lambda_volume_error", sci(lambda.volumeError));
   ::testing::Test::RecordProperty("lambda_min_alpha", sci(lambda.minPredicted));

@@ -98,7 +98,7 @@ Object<Scene> buildSceneSchema() {
       .number("negative_tolerance", &TransportParams::negativeTolerance,
               {.unit = "",
                .doc = "Lambda: after a round, a particle is corrected again only where a predicted fraction is "
-                      "below minus this; one within it is left to the clamp. In transport.json's splash a round "
+                      "below minus this; one within it is left to the clamp. In transport.json's splash (0.5 s) a round "
                       "leaves every prediction below zero within 1e-11 of it (the round-off of its sums), and "
                       "another round over them and their neighbours would cost a pass over most pairs (0: "
                       "correct every negative, as the paper). The first prediction's negatives are all corrected.",

@@ -10,7 +10,7 @@
 //
 // so the final prediction is made with the last lambdas. A particle whose lambda is 0 exchanges
 // nothing: its prediction is alpha^n exactly (summed, it came out within round-off of it, often
-// below zero). After a round, a prediction within the tolerance (1e-9) of zero is left to the
+// below zero). After a round, a prediction within the tolerance (1e-9 by default) of zero goes to the
 // clamp: in transport.json's splash (0.5 s) a round leaves 757 particles below zero, the lowest
 // at -8e-12, the round-off of its sums, and another round over them and their neighbours would
 // cost a pass over most pairs to chase it. The first prediction's negatives are corrected however
@@ -44,7 +44,8 @@ class LambdaCorrection final : public TransportScheme {
   // 2 bytes a flux instead of 4 (the correction's largest buffer), with float's range.
   using KeptFlux = BFloat16;
 
-  explicit LambdaCorrection(int maxIterations, bool keepFluxes = false, Real tolerance = Real(1e-9))
+  explicit LambdaCorrection(int maxIterations, bool keepFluxes = false,
+                            Real tolerance = Real(TransportParams{}.negativeTolerance))
       : maxIterations_(maxIterations), keepFluxes_(keepFluxes), tolerance_(tolerance) {}
   void predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
                TransportReport& report) override;

@@ -25,7 +25,8 @@ class NoCorrection final : public TransportScheme {
 std::unique_ptr<TransportScheme> makeTransportScheme(const TransportParams& params) {
   switch (params.correction) {
     case TransportCorrection::Lambda:
-      return std::make_unique<LambdaCorrection>(params.maxIterations, params.keepFluxes, Real(params.negativeTolerance));
+      return std::make_unique<LambdaCorrection>(params.maxIterations, params.keepFluxes,
+                                                Real(params.negativeTolerance));
     case TransportCorrection::Limiter:
       return std::make_unique<OutflowLimiter>();
     case TransportCorrection::OldFix:

@@ -18,9 +18,9 @@ struct TransportParams {
   // The limiter by default: it keeps every phase for any K and C_d where two rounds of lambda
   // do not (docs/validation.md, correction); scenes that reproduce the paper name `lambda`.
   TransportCorrection correction = TransportCorrection::Limiter;
-  int maxIterations = 2;    // lambda updates per step (the paper's max_iter = 2), 0..100
-  // lambda: a particle is corrected where a prediction falls below -negativeTolerance; one
-  // within it is left to the clamp (what a round's incremental sums leave, about 1e-10).
+  int maxIterations = 2;  // lambda updates per step (the paper's max_iter = 2), 0..100
+  // lambda: after a round, a particle is corrected again only where a prediction is below
+  // -negativeTolerance; one within it, the round-off of the round's sums, goes to the clamp.
   double negativeTolerance = 1e-9;
   bool keepFluxes = false;  // lambda: keep the first prediction's fluxes (memory) or evaluate them again
   // Phase volume that moves into a particle brings its phase velocity (momentum_carry.hpp):
