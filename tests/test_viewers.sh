@@ -41,8 +41,12 @@ case $tool in
     # One X server for the three pictures. Xvfb picks a free display itself and writes its
     # number to -displayfd once it accepts connections, so pvpython never connects to a
     # server that is still starting, nor to another test's (xvfb-run -a raced both under -j2).
+    # -noreset: by default Xvfb resets when its last client leaves, and a client that
+    # connects during the reset is dropped before it is accepted (CI: the second pvpython
+    # got "bad X server connection" right after the first had exited).
     display_file=$work/display
-    Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp 3> "$display_file" 2> "$work/xvfb.log" &
+    Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp -noreset 3> "$display_file" \
+      2> "$work/xvfb.log" &
     xvfb_pid=$!
     trap 'kill "$xvfb_pid" 2> /dev/null; wait "$xvfb_pid" 2> /dev/null || true' EXIT
     for _ in $(seq 100); do
