@@ -123,9 +123,9 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
       constexpr Index kc = decltype(KC)::value;
       Real* pred = &alphaNext[std::size_t(i) * K];
       if (lambda[i] == Real(0)) {
-        // Every pair of i is scaled by min(0, lambda_j) = 0: its prediction is alpha^n, exactly
-        // (the incremental sum would leave it within round-off of that, perhaps below zero).
-        std::copy_n(&in.alpha[std::size_t(i) * K], K, pred);
+        // alpha^n exactly: the incremental sum would leave it within round-off of that, perhaps
+        // below zero.
+        predictEmptied(in, i, pred);
         negative_[i] = 0;
         return;
       }

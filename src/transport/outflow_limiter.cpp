@@ -76,16 +76,14 @@ void limitPrediction(const TransportInputs& in, const CubicSplineKernel& kernel,
   const FluxTerms terms{K, D, in.V0, in.alpha.data(), in.drift.data()};
   const Vec3 xi = in.x[i];
   const Real li = lambda[i];
+  // Emptied of its outflows (a phase it does not hold would leave it).
+  if (li == Real(0)) {
+    predictEmptied(in, i, pred);
+    return;
+  }
   const bool limited = li < Real(1);
   if (limited)
     for (Index k = 0; k < K; ++k) pred[k] = in.alpha[std::size_t(i) * K + k];
-  // Emptied of its outflows (a phase it does not hold would leave it): every pair is scaled by
-  // min(0, lambda_j) = 0, and the prediction is alpha^n, without a pass over the pairs. Adding
-  // their sum of zeros turned a fraction of -0 (the clamp keeps -0) into +0: so does this.
-  if (li == Real(0)) {
-    for (Index k = 0; k < K; ++k) pred[k] += Real(0);
-    return;
-  }
   Real acc[KC ? KC - 1 : kMaxPhases][kLanes] = {};
   // Adds the pairs (i, js[t]) with weights ws[t]: their factors, or their changes.
   auto add = [&](const Index* js, const Real* ws) {

@@ -102,6 +102,15 @@ inline bool finishPrediction(const FluxTerms& c, Real dt, const Real (&acc)[Phas
   return negative || out[c.D] < Real(0);
 }
 
+// The prediction of a particle whose factor lambda_i is 0: every pair of it is scaled by
+// min(0, lambda_j) = 0, so it exchanges nothing and keeps alpha^n, with no pass over its pairs.
+// Written as alpha^n + 0, the sum of those zeros, which turns a fraction of -0 (the clamp keeps
+// -0) into +0. Its fractions are not negative.
+inline void predictEmptied(const TransportInputs& in, Index i, Real* out) {
+  const Index K = in.phases;
+  for (Index k = 0; k < K; ++k) out[k] = in.alpha[std::size_t(i) * K + k] + Real(0);
+}
+
 // Eq. 20 for one particle: alpha~_k,i = alpha^n_k,i + dt sum_j w_ij (T_m,ij + T_d,ij), with the
 // pair weight w_ij = weight(j) (lambda_ij; 1 without correction). Writes the K predictions to
 // `out` and returns whether any is negative. KC is the phase count if known at compile time,
