@@ -14,6 +14,34 @@ inline Real pairMin(Real a, Real b) {
   return Real(0.5) * (a + b - std::abs(a - b));
 }
 
+// A class for which two particles of the same nonzero class exchange exactly nothing, so that
+// a round need not evaluate their pair: pairFlux is -V0 (q_i + q_j) . grad W_ij +
+// diffusion (alpha_i - alpha_j), which is exactly 0 where every drift q of both is exactly 0 and,
+// with diffusion, both are pure in the same phase. 1 for a particle without drift when there is
+// no diffusion; k + 2 for one pure in phase k (alpha_k exactly 1, the rest 0) without drift;
+// 0 otherwise. Pure particles have a drift of exactly 0 in the dynamic model (u = u_k there).
+// Without a branch: in a splash half the particles drift and half do not, and the branches of
+// the plain form were mispredicted as often as not.
+inline std::uint8_t noFluxClass(const TransportInputs& in, Index i) {
+  const Index K = in.phases, D = K - 1;
+  unsigned still = 1;
+  for (Index k = 0; k < D; ++k) {
+    const Vec3 q = in.drift[std::size_t(i) * D + k];
+    still &= unsigned(q.x == Real(0)) & unsigned(q.y == Real(0)) & unsigned(q.z == Real(0));
+  }
+  if (in.diffusion == Real(0)) return std::uint8_t(still);
+  unsigned ones = 0, zeros = 0, phase = 0;
+  for (Index k = 0; k < K; ++k) {
+    const Real a = in.alpha[std::size_t(i) * K + k];
+    ones += unsigned(a == Real(1));
+    zeros += unsigned(a == Real(0));
+    phase += unsigned(a == Real(1)) * unsigned(k);
+  }
+  const unsigned pure = still & unsigned(ones == 1) & unsigned(zeros + 1 == K);
+  return std::uint8_t(pure * (phase + 2));
+}
+constexpr std::uint8_t kUpdated = 1;
+
 // Adds dt sum_j (lambda_ij - lambda_ij of the previous round) T_ij to particle i's prediction;
 // returns whether a fraction is negative. The fluxes T_ij are read from `kept` (Keep) or
 // evaluated again. lambda_ij changed only where i or j was updated this round: if i was not,
@@ -27,12 +55,16 @@ bool correctPrediction(const TransportInputs& in, const CubicSplineKernel& kerne
   const FluxTerms terms{K, D, in.V0, in.alpha.data(), in.drift.data()};
   const Vec3 xi = in.x[i];
   const Real li = lambda[i], bi = before[i];
-  const bool self = updated[i] != 0;
+  const bool self = (updated[i] & kUpdated) != 0;
+  const unsigned own = updated[i] >> 1;
   Real acc[KC ? KC - 1 : kMaxPhases][kLanes] = {};
   forEachNeighborGroup(*in.neighbors, i, [&](const Index* js, int m, Index first) {
     if (!self) {
       unsigned any = 0;
-      for (int t = 0; t < kLanes; ++t) any |= updated[js[t]];
+      for (int t = 0; t < kLanes; ++t) {
+        const unsigned u = updated[js[t]];
+        any |= (u & kUpdated) & unsigned(own == 0 || (u >> 1) != own);
+      }
       if (!any) return;
     }
     for (int t = 0; t < kLanes; ++t) {
@@ -55,7 +87,7 @@ bool correctPrediction(const TransportInputs& in, const CubicSplineKernel& kerne
 std::size_t LambdaCorrection::allocatedBytes() const {
   return (lambda_.capacity() + lambdaBefore_.capacity()) * sizeof(Real) + fluxes_.capacity() * sizeof(KeptFlux) +
          negative_.capacity() + updated_.capacity() + marked_.capacity() +
-         (negativeList_.capacity() + dirtyList_.capacity()) * sizeof(Index);
+         (negativeList_.capacity() + dirtyList_.capacity() + blockOffsets_.capacity()) * sizeof(Index);
 }
 
 void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
@@ -87,15 +119,40 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
   }
   // The particles to correct, in increasing order (the same for any thread count): after the
   // first prediction every negative one, after a round those below -tolerance (the header).
-  auto collectNegatives = [&](Real tolerance) {
-    negativeList_.clear();
-    for (Index i = 0; i < n; ++i) {
-      if (!negative_[i]) continue;
+  // Counted by blocks, then listed at the counts' offsets, without a branch on each particle
+  // (a quarter of them are negative in a splash, in no order a predictor follows). With
+  // `classes`, each particle's noFluxClass goes into updated_ on the way.
+  auto collectNegatives = [&](Real tolerance, bool classes) {
+    auto listed = [&](Index i) {
       const Real* pred = &alphaNext[std::size_t(i) * K];
-      if (*std::min_element(pred, pred + K) < -tolerance) negativeList_.push_back(i);
-    }
+      Real lowest = pred[0];
+      for (Index k = 1; k < K; ++k) lowest = std::min(lowest, pred[k]);
+      return Index(negative_[i] != 0) & Index(lowest < -tolerance);
+    };
+    const Index blocks = blockCount(n);
+    blockOffsets_.resize(std::size_t(blocks) + 1);
+    blockOffsets_[0] = 0;
+    forEachBlock(policy, n, [&](Index begin, Index end, Index b) {
+      Index count = 0;
+      for (Index i = begin; i < end; ++i) count += listed(i);
+      if (classes)
+        for (Index i = begin; i < end; ++i) updated_[i] = std::uint8_t(noFluxClass(in, i) << 1);
+      blockOffsets_[std::size_t(b) + 1] = count;
+    });
+    for (Index b = 0; b < blocks; ++b) blockOffsets_[std::size_t(b) + 1] += blockOffsets_[b];
+    negativeList_.resize(blockOffsets_[blocks]);
+    forEachBlock(policy, n, [&](Index begin, Index end, Index b) {
+      if (blockOffsets_[b] == blockOffsets_[std::size_t(b) + 1]) return;
+      Index local[kReductionBlock];
+      Index count = 0;
+      for (Index i = begin; i < end; ++i) {
+        local[count] = i;
+        count += listed(i);
+      }
+      std::copy_n(local, count, negativeList_.begin() + blockOffsets_[b]);
+    });
   };
-  collectNegatives(0);
+  collectNegatives(0, maxIterations_ > 0);
   report.correctedParticles = Index(negativeList_.size());
 
   const Real* lambda = lambda_.data();
@@ -111,7 +168,7 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
       for (Index k = 0; k < K; ++k)
         if (pred[k] < Real(0)) factor = std::min(factor, a[k] / (a[k] - pred[k]));
       lambda_[i] *= factor;
-      updated_[i] = 1;
+      updated_[i] |= kUpdated;
     });
     // The particles whose predictions change are the updated ones and their neighbours; they
     // are re-predicted from the pairs whose lambda_ij changed: alpha~_i += dt sum_j
@@ -143,9 +200,9 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
     forEachParticle(policy, negatives, [&](Index t) {
       const Index i = negativeList_[t];
       lambdaBefore_[i] = lambda_[i];
-      updated_[i] = 0;
+      updated_[i] &= std::uint8_t(~kUpdated);
     });
-    collectNegatives(tolerance_);
+    collectNegatives(tolerance_, false);
   }
 }
 
