@@ -105,6 +105,36 @@ void forEachBlockDynamic(const ExecutionPolicy& policy, Index n, Fn&& fn, Index 
   for (Index b = 0; b < blocks; ++b) fn(b * block, std::min(n, (b + 1) * block), b);
 }
 
+// The i in [0, n) with keep(i) (0 or 1), in increasing order, into `list`: counted by blocks,
+// then written at the counts' offsets (`offsets` is scratch), without a branch on each i.
+// perBlock(begin, end) runs in the counting pass, for work on the same particles. The same list
+// for any thread count.
+template <class Keep, class PerBlock>
+void listWhere(const ExecutionPolicy& policy, Index n, Keep&& keep, PerBlock&& perBlock, std::vector<Index>& offsets,
+               std::vector<Index>& list) {
+  const Index blocks = blockCount(n);
+  offsets.resize(std::size_t(blocks) + 1);
+  offsets[0] = 0;
+  forEachBlock(policy, n, [&](Index begin, Index end, Index b) {
+    Index count = 0;
+    for (Index i = begin; i < end; ++i) count += keep(i);
+    perBlock(begin, end);
+    offsets[std::size_t(b) + 1] = count;
+  });
+  for (Index b = 0; b < blocks; ++b) offsets[std::size_t(b) + 1] += offsets[b];
+  list.resize(offsets[blocks]);
+  forEachBlock(policy, n, [&](Index begin, Index end, Index b) {
+    if (offsets[b] == offsets[std::size_t(b) + 1]) return;
+    Index local[kReductionBlock];
+    Index count = 0;
+    for (Index i = begin; i < end; ++i) {
+      local[count] = i;
+      count += keep(i);
+    }
+    std::copy_n(local, count, list.begin() + offsets[b]);
+  });
+}
+
 // A reduction over particles whose result is independent of the thread count: each block
 // is reduced serially with `blockFn(begin, end) -> T`, then the partials are combined in
 // block order with `combine(T, T) -> T`. The partials buffer is kept between calls.

@@ -111,8 +111,8 @@ void limitPrediction(const TransportInputs& in, const CubicSplineKernel& kernel,
 }  // namespace
 
 std::size_t OutflowLimiter::allocatedBytes() const {
-  return lambda_.capacity() * sizeof(Real) + (limited_.capacity() + dirtyList_.capacity()) * sizeof(Index) +
-         marked_.capacity();
+  return lambda_.capacity() * sizeof(Real) +
+         (limited_.capacity() + dirtyList_.capacity() + blockOffsets_.capacity()) * sizeof(Index) + marked_.capacity();
 }
 
 void OutflowLimiter::predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
@@ -132,9 +132,8 @@ void OutflowLimiter::predict(const ExecutionPolicy& policy, const TransportInput
     });
   });
   // The limited particles, in increasing order (the same for any thread count).
-  limited_.clear();
-  for (Index i = 0; i < n; ++i)
-    if (lambda[i] < Real(1)) limited_.push_back(i);
+  listWhere(
+      policy, n, [&](Index i) { return Index(lambda[i] < Real(1)); }, [](Index, Index) {}, blockOffsets_, limited_);
   report.correctedParticles = Index(limited_.size());
   report.iterations = limited_.empty() ? 0 : 1;
   if (limited_.empty()) return;

@@ -43,9 +43,10 @@ class OutflowLimiter final : public TransportScheme {
 
  private:
   std::vector<Real> lambda_;
-  // The limited particles, in increasing order; the particles predicted again, and whether a
-  // particle is listed among them (cleared after every use).
-  std::vector<Index> limited_, dirtyList_;
+  // The limited particles, in increasing order; the particles predicted again; where each
+  // block's limited particles begin in limited_ (listWhere); and whether a particle is listed
+  // among those predicted again (cleared after every use).
+  std::vector<Index> limited_, dirtyList_, blockOffsets_;
   std::vector<std::uint8_t> marked_;
 };
 
