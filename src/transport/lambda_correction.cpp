@@ -14,33 +14,6 @@ inline Real pairMin(Real a, Real b) {
   return Real(0.5) * (a + b - std::abs(a - b));
 }
 
-// A class for which two particles of the same nonzero class exchange exactly nothing, so that
-// a round need not evaluate their pair: pairFlux is -V0 (q_i + q_j) . grad W_ij +
-// diffusion (alpha_i - alpha_j), which is exactly 0 where every drift q of both is exactly 0 and,
-// with diffusion, both are pure in the same phase. 1 for a particle without drift when there is
-// no diffusion; k + 2 for one pure in phase k (alpha_k exactly 1, the rest 0) without drift;
-// 0 otherwise. Pure particles have a drift of exactly 0 in the dynamic model (u = u_k there).
-// Without a branch, in the same pass as the listing of the negatives: in transport.json's
-// splash the listing and the classes take 0.21 ms a step together, where the classes alone, a
-// pass of their own with a branch per test, took 0.17.
-inline std::uint8_t noFluxClass(const TransportInputs& in, Index i) {
-  const Index K = in.phases, D = K - 1;
-  unsigned still = 1;
-  for (Index k = 0; k < D; ++k) {
-    const Vec3 q = in.drift[std::size_t(i) * D + k];
-    still &= unsigned(q.x == Real(0)) & unsigned(q.y == Real(0)) & unsigned(q.z == Real(0));
-  }
-  if (in.diffusion == Real(0)) return std::uint8_t(still);
-  unsigned ones = 0, zeros = 0, phase = 0;
-  for (Index k = 0; k < K; ++k) {
-    const Real a = in.alpha[std::size_t(i) * K + k];
-    ones += unsigned(a == Real(1));
-    zeros += unsigned(a == Real(0));
-    phase += unsigned(a == Real(1)) * unsigned(k);
-  }
-  const unsigned pure = still & unsigned(ones == 1) & unsigned(zeros + 1 == K);
-  return std::uint8_t(pure * (phase + 2));
-}
 constexpr std::uint8_t kUpdated = 1;
 
 // Adds dt sum_j (lambda_ij - lambda_ij of the previous round) T_ij to particle i's prediction;

@@ -70,7 +70,7 @@ Real predictWithOutflows(const TransportInputs& in, const CubicSplineKernel& ker
 // neighbour add their change dt sum_j (lambda_j - 1) T_ij.
 template <Index KC>
 void limitPrediction(const TransportInputs& in, const CubicSplineKernel& kernel, Index i, const Real* lambda,
-                     Real* pred) {
+                     const std::uint8_t* classes, Real* pred) {
   const Index K = phaseCount<KC>(in.phases), D = K - 1;
   const Real twoCdV0 = Real(2) * in.diffusion * in.V0, epsH2 = in.epsH2;
   const FluxTerms terms{K, D, in.V0, in.alpha.data(), in.drift.data()};
@@ -101,9 +101,15 @@ void limitPrediction(const TransportInputs& in, const CubicSplineKernel& kernel,
       add(js, ws);
     });
   } else {
-    // Only the pairs with a limited neighbour change, packed into groups of their own.
+    // Only the pairs with a limited neighbour change, packed into groups of their own; those
+    // of the same class as i exchange nothing (noFluxClass) and are left out.
+    const std::uint8_t own = classes[i];
     forEachWeightedNeighborGroup(
-        *in.neighbors, i, [lambda](Index j) { return lambda[j] - Real(1); }, add);
+        *in.neighbors, i,
+        [lambda, classes, own](Index j) {
+          return own != 0 && classes[j] == own ? Real(0) : lambda[j] - Real(1);
+        },
+        add);
   }
   finishPrediction(terms, in.dt, acc, pred);
 }
@@ -112,7 +118,8 @@ void limitPrediction(const TransportInputs& in, const CubicSplineKernel& kernel,
 
 std::size_t OutflowLimiter::allocatedBytes() const {
   return lambda_.capacity() * sizeof(Real) +
-         (limited_.capacity() + dirtyList_.capacity() + blockOffsets_.capacity()) * sizeof(Index) + marked_.capacity();
+         (limited_.capacity() + dirtyList_.capacity() + blockOffsets_.capacity()) * sizeof(Index) + marked_.capacity() +
+         classes_.capacity();
 }
 
 void OutflowLimiter::predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
@@ -140,8 +147,10 @@ void OutflowLimiter::predict(const ExecutionPolicy& policy, const TransportInput
 
   // Second pass, over the limited particles and their neighbours: the others keep the unscaled
   // prediction, which no factor touches.
+  classes_.resize(n);
+  forEachParticle(policy, n, [&](Index i) { classes_[i] = noFluxClass(in, i); });
   auto limit = [&](auto KC, Index i) {
-    limitPrediction<decltype(KC)::value>(in, kernel, i, lambda, &alphaNext[std::size_t(i) * K]);
+    limitPrediction<decltype(KC)::value>(in, kernel, i, lambda, classes_.data(), &alphaNext[std::size_t(i) * K]);
   };
   dispatchPhaseCount(K, [&](auto KC) {
     visitSeedsAndNeighbors(policy, neighbors, n, limited_, marked_, dirtyList_, [&](Index i) { limit(KC, i); });

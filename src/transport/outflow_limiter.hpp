@@ -48,6 +48,7 @@ class OutflowLimiter final : public TransportScheme {
   // among those predicted again (cleared after every use).
   std::vector<Index> limited_, dirtyList_, blockOffsets_;
   std::vector<std::uint8_t> marked_;
+  std::vector<std::uint8_t> classes_;  // noFluxClass of each particle, in the second pass
 };
 
 }  // namespace mixsph

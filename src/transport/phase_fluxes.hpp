@@ -102,6 +102,33 @@ inline bool finishPrediction(const FluxTerms& c, Real dt, const Real (&acc)[Phas
   return negative || out[c.D] < Real(0);
 }
 
+// A class for which two particles of the same nonzero class exchange exactly nothing, so that
+// a round need not evaluate their pair: pairFlux is -V0 (q_i + q_j) . grad W_ij +
+// diffusion (alpha_i - alpha_j), which is exactly 0 where every drift q of both is exactly 0 and,
+// with diffusion, both are pure in the same phase. 1 for a particle without drift when there is
+// no diffusion; k + 2 for one pure in phase k (alpha_k exactly 1, the rest 0) without drift;
+// 0 otherwise. Pure particles have a drift of exactly 0 in the dynamic model (u = u_k there).
+// Without a branch: in transport.json's splash the lambda correction's listing of its
+// negatives and the classes take 0.21 ms a step together, where the classes alone, a pass of
+// their own with a branch per test, took 0.17.
+inline std::uint8_t noFluxClass(const TransportInputs& in, Index i) {
+  const Index K = in.phases, D = K - 1;
+  unsigned still = 1;
+  for (Index k = 0; k < D; ++k) {
+    const Vec3 q = in.drift[std::size_t(i) * D + k];
+    still &= unsigned(q.x == Real(0)) & unsigned(q.y == Real(0)) & unsigned(q.z == Real(0));
+  }
+  if (in.diffusion == Real(0)) return std::uint8_t(still);
+  unsigned ones = 0, zeros = 0, phase = 0;
+  for (Index k = 0; k < K; ++k) {
+    const Real a = in.alpha[std::size_t(i) * K + k];
+    ones += unsigned(a == Real(1));
+    zeros += unsigned(a == Real(0));
+    phase += unsigned(a == Real(1)) * unsigned(k);
+  }
+  const unsigned pure = still & unsigned(ones == 1) & unsigned(zeros + 1 == K);
+  return std::uint8_t(pure * (phase + 2));
+}
 // The prediction of a particle whose factor lambda_i is 0: every pair of it is scaled by
 // min(0, lambda_j) = 0, so it exchanges nothing and keeps alpha^n, with no pass over its pairs.
 // Written as alpha^n + 0, the sum of those zeros, which turns a fraction of -0 (the clamp keeps
