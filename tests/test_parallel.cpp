@@ -90,3 +90,24 @@ TEST(Parallel, SegmentsGoByParticlesWhateverTheirSizes) {
     }
   }
 }
+
+TEST(Parallel, ListWhereListsInOrderWhateverTheThreadsAndRunsEachBlockOnce) {
+  for (Index n : {0, 1, 4095, 4096, 10000, 20001}) {
+    auto keep = [](Index i) { return Index((i * 2654435761u) % 7 < 2); };
+    std::vector<Index> expected;
+    for (Index i = 0; i < n; ++i)
+      if (keep(i)) expected.push_back(i);
+    for (int threads : {1, 2, 3}) {
+      std::vector<Index> offsets, list = {42};
+      std::vector<int> seen(n, 0);
+      listWhere(
+          ExecutionPolicy{threads}, n, keep,
+          [&](Index begin, Index end) {
+            for (Index i = begin; i < end; ++i) ++seen[i];
+          },
+          offsets, list);
+      EXPECT_EQ(list, expected) << n << " particles, " << threads << " threads";
+      for (Index i = 0; i < n; ++i) ASSERT_EQ(seen[i], 1) << i;
+    }
+  }
+}

@@ -37,7 +37,7 @@ bool correctPrediction(const TransportInputs& in, const CubicSplineKernel& kerne
       unsigned any = 0;
       for (int t = 0; t < kLanes; ++t) {
         const unsigned u = updated[js[t]];
-        any |= (u & kUpdated) & unsigned(own == 0 || (u >> 1) != own);
+        any |= (u & kUpdated) & unsigned(!exchangeNothing(own, u >> 1));
       }
       if (!any) return;
     }

@@ -20,10 +20,9 @@
 // A new prediction is the last one plus a sum over the pairs whose lambda_ij changed:
 // alpha~_i += dt sum_j (lambda_ij' - lambda_ij) T_ij, over the groups of neighbours in which
 // one was updated, leaving out the pairs whose flux is exactly 0 by their particles' classes
-// (no drift on either side and, with diffusion, both pure in the same phase: from transport.json's
-// start to 300 steps past 0.5 s, 31 % of the groups the rounds evaluated; the sums are the same
-// bits). The fluxes
-// T_ij of that sum are either
+// (noFluxClass: no drift on either side and, with diffusion, both pure in the same phase; from
+// transport.json's start to 300 steps past 0.5 s, 31 % of the groups the rounds evaluated; the
+// sums are the same bits). The fluxes T_ij of that sum are either
 //   - evaluated again (the default): no memory, and a first prediction as cheap as one
 //     without correction; but in a splash, where a third of the particles go negative, each
 //     round costs about another prediction; or

@@ -107,7 +107,7 @@ void limitPrediction(const TransportInputs& in, const CubicSplineKernel& kernel,
     forEachWeightedNeighborGroup(
         *in.neighbors, i,
         [lambda, classes, own](Index j) {
-          return own != 0 && classes[j] == own ? Real(0) : lambda[j] - Real(1);
+          return exchangeNothing(own, classes[j]) ? Real(0) : lambda[j] - Real(1);
         },
         add);
   }
@@ -138,17 +138,21 @@ void OutflowLimiter::predict(const ExecutionPolicy& policy, const TransportInput
       lambda[i] = predictWithOutflows<KC>(in, kernel, i, &alphaNext[std::size_t(i) * K]);
     });
   });
-  // The limited particles, in increasing order (the same for any thread count).
+  // The limited particles, in increasing order (the same for any thread count), and on the way
+  // every particle's noFluxClass for the second pass.
+  classes_.resize(n);
   listWhere(
-      policy, n, [&](Index i) { return Index(lambda[i] < Real(1)); }, [](Index, Index) {}, blockOffsets_, limited_);
+      policy, n, [&](Index i) { return Index(lambda[i] < Real(1)); },
+      [&](Index begin, Index end) {
+        for (Index i = begin; i < end; ++i) classes_[i] = noFluxClass(in, i);
+      },
+      blockOffsets_, limited_);
   report.correctedParticles = Index(limited_.size());
   report.iterations = limited_.empty() ? 0 : 1;
   if (limited_.empty()) return;
 
   // Second pass, over the limited particles and their neighbours: the others keep the unscaled
   // prediction, which no factor touches.
-  classes_.resize(n);
-  forEachParticle(policy, n, [&](Index i) { classes_[i] = noFluxClass(in, i); });
   auto limit = [&](auto KC, Index i) {
     limitPrediction<decltype(KC)::value>(in, kernel, i, lambda, classes_.data(), &alphaNext[std::size_t(i) * K]);
   };

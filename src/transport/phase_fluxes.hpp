@@ -108,9 +108,8 @@ inline bool finishPrediction(const FluxTerms& c, Real dt, const Real (&acc)[Phas
 // with diffusion, both are pure in the same phase. 1 for a particle without drift when there is
 // no diffusion; k + 2 for one pure in phase k (alpha_k exactly 1, the rest 0) without drift;
 // 0 otherwise. Pure particles have a drift of exactly 0 in the dynamic model (u = u_k there).
-// Without a branch: in transport.json's splash the lambda correction's listing of its
-// negatives and the classes take 0.21 ms a step together, where the classes alone, a pass of
-// their own with a branch per test, took 0.17.
+// Without a branch (a pass of its own with a branch per test took 0.17 ms a step in
+// transport.json's splash): the corrections compute it in the pass that lists their particles.
 inline std::uint8_t noFluxClass(const TransportInputs& in, Index i) {
   const Index K = in.phases, D = K - 1;
   unsigned still = 1;
@@ -128,6 +127,10 @@ inline std::uint8_t noFluxClass(const TransportInputs& in, Index i) {
   }
   const unsigned pure = still & unsigned(ones == 1) & unsigned(zeros + 1 == K);
   return std::uint8_t(pure * (phase + 2));
+}
+// Whether particles of classes a and b (noFluxClass) are known to exchange nothing.
+inline bool exchangeNothing(unsigned a, unsigned b) {
+  return a != 0 && a == b;
 }
 // The prediction of a particle whose factor lambda_i is 0: every pair of it is scaled by
 // min(0, lambda_j) = 0, so it exchanges nothing and keeps alpha^n, with no pass over its pairs.
