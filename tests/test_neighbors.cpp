@@ -13,6 +13,7 @@
 #include "neighbors/cell_sort.hpp"
 #include "neighbors/neighbor_lanes.hpp"
 #include "neighbors/neighbor_list.hpp"
+#include "particles/field_store.hpp"
 
 using namespace mixsph;
 
@@ -123,6 +124,46 @@ TEST(CellSort, OrdersByCellStablyAndRemovesParticlesOutsideTheDomain) {
   EXPECT_EQ(sort.cellStart()[0], 0u);
   EXPECT_EQ(sort.cellStart()[1], 2u);
   EXPECT_EQ(sort.cellStart()[grid.cellCount()], 4u);
+
+  // The order in the caller's storage (the solver's, in rho's): the same order and removed
+  // particles, read from there; storage too small for it is not used.
+  std::vector<Index> storage(x.size() + 3, 99), small(x.size() - 1, 99);
+  CellSort held, fallback;
+  held.sort({}, grid, domain, Vec3Columns(x).view(), {}, {}, storage);
+  fallback.sort({}, grid, domain, Vec3Columns(x).view(), {}, {}, small);
+  for (const CellSort* s : {&held, &fallback}) {
+    EXPECT_EQ(std::vector<Index>(s->order().begin(), s->order().end()), expected);
+    EXPECT_EQ(std::vector<Index>(s->removed().begin(), s->removed().end()), (std::vector<Index>{2, 5}));
+  }
+  EXPECT_EQ(held.order().data(), storage.data());
+  EXPECT_EQ(storage[x.size()], 99u);  // nothing past the particles' count
+  EXPECT_TRUE(std::ranges::all_of(small, [](Index v) { return v == 99; }));
+  EXPECT_EQ(held.allocatedBytes(), sort.allocatedBytes() - x.size() * sizeof(Index));
+}
+
+// The solver's sort writes the order into a scratch field's storage: permuting the store must
+// not stage the state fields in that field, the largest scratch one here, while it reads the order.
+TEST(FieldStore, PermutesWithTheOrderInAScratchFieldsStorage) {
+  FieldStore store;
+  const auto id = store.add<Index>("id");
+  const auto x = store.add<Vec3>("x");
+  const auto wide = store.add<Vec3>("wide", 1, FieldRole::Scratch);
+  const auto narrow = store.add<Real>("narrow", 1, FieldRole::Scratch);
+  const Index n = 1000;
+  store.resize(n);
+  for (Index i = 0; i < n; ++i) {
+    store.get(id)[i] = i;
+    store.get(x)[i] = Vec3(Real(i), 0, 0);
+  }
+  for (const bool inWide : {true, false}) {
+    const std::span<Index> storage = inWide ? store.scratchAs<Index>(wide) : store.scratchAs<Index>(narrow);
+    std::vector<Index> expected(n);
+    for (Index i = 0; i < n; ++i) expected[i] = store.get(id)[(i * 7 + 3) % n];  // 7 is prime to 1000
+    for (Index i = 0; i < n; ++i) storage[i] = (i * 7 + 3) % n;
+    store.permute({}, storage.first(n));
+    EXPECT_TRUE(std::ranges::equal(store.get(id), expected)) << (inWide ? "wide" : "narrow");
+    for (Index i = 0; i < n; ++i) ASSERT_EQ(store.get(x)[i].x, Real(expected[i])) << (inWide ? "wide" : "narrow");
+  }
 }
 
 TEST(NeighborList, EqualsBruteForceOnRandomParticles) {

@@ -255,9 +255,10 @@ void MixtureSolver::sortAndFindNeighbors() {
   const Box keep{params_.domain.lo - Vec3d(h, h, h), params_.domain.hi + Vec3d(h, h, h)};
   walls_->moveTo(policy_, grid_, time());  // moving walls at t^n
   // The cells' keys in alphaNext's storage: it holds the fractions before the last transport,
-  // which nothing reads again.
+  // which nothing reads again. The order in rho's, which the density computes again after the
+  // neighbour search.
   sort_.sort(policy_, grid_, keep, std::as_const(store_).get(fields_.x), sinks_,
-             store_.scratchAs<Index>(fields_.alphaNext));
+             store_.scratchAs<Index>(fields_.alphaNext), store_.scratchAs<Index>(fields_.rho));
   if (sort_.removedCount() > 0) {
     // The removed particles' volumes, for the accounting (io/stats_writer.hpp), and who took them.
     const Index K = phases_.count();

@@ -5,7 +5,7 @@
 namespace mixsph {
 
 void CellSort::sort(const ExecutionPolicy& policy, const UniformGrid& grid, const Box& domain, ConstVec3ArrayView x,
-                    std::span<const Box> drop, std::span<Index> keys) {
+                    std::span<const Box> drop, std::span<Index> keys, std::span<Index> orderStorage) {
   const Index n = x.size();
   const Index cells = grid.cellCount();
   const Index outside = cells;  // one extra bucket after the last cell
@@ -14,7 +14,16 @@ void CellSort::sort(const ExecutionPolicy& policy, const UniformGrid& grid, cons
     keys = key_;
   }
   Index* key = keys.data();
-  order_.resize(n);
+  Index* order = nullptr;
+  if (orderStorage.size() >= std::size_t(n)) {
+    callerOrder_ = orderStorage.first(n);
+    order = orderStorage.data();
+  } else {
+    callerOrder_ = {};
+    ownOrder_.resize(n);
+    order = ownOrder_.data();
+  }
+  sorted_ = n;
   if (drop.empty()) {
     forEachParticle(policy, n, [&](Index i) { key[i] = domain.contains(x[i]) ? grid.cellIndex(x[i]) : outside; });
   } else {
@@ -32,7 +41,7 @@ void CellSort::sort(const ExecutionPolicy& policy, const UniformGrid& grid, cons
   for (Index c = 0; c <= cells; ++c) cellStart_[c + 1] += cellStart_[c];
   kept_ = cellStart_[outside];
   // Scatter using cellStart_ as running cursors, then restore it.
-  for (Index i = 0; i < n; ++i) order_[cellStart_[key[i]]++] = i;
+  for (Index i = 0; i < n; ++i) order[cellStart_[key[i]]++] = i;
   for (Index c = cells + 1; c > 0; --c) cellStart_[c] = cellStart_[c - 1];
   cellStart_[0] = 0;
   cellStart_.resize(std::size_t(cells) + 1);

@@ -1,6 +1,7 @@
 #include "particles/field_store.hpp"
 
 #include <algorithm>
+#include <functional>
 
 namespace mixsph {
 
@@ -14,11 +15,18 @@ void FieldStore::permute(const ExecutionPolicy& policy, std::span<const Index> o
   std::size_t component = 0;
   for (const auto& f : fields_)
     if (f->role == FieldRole::State) component = std::max(component, f->componentBytes());
-  // Staging: the largest scratch field (its contents are dead until the next step writes it).
+  // Staging: the largest scratch field (its contents are dead until the next step writes it),
+  // other than one that holds the order itself (the solver's sort writes it into rho's storage).
+  const auto* orderBytes = reinterpret_cast<const std::byte*>(order.data());
+  auto holdsOrder = [&](FieldBase& f) {
+    const std::less<const std::byte*> below;
+    return !below(orderBytes, f.storage()) && below(orderBytes, f.storage() + f.sizeBytes());
+  };
   std::byte* staging = nullptr;
   std::size_t best = 0;
   for (auto& f : fields_)
-    if (f->role == FieldRole::Scratch && f->elementBytes() * size_ >= component * n && f->elementBytes() > best) {
+    if (f->role == FieldRole::Scratch && f->elementBytes() * size_ >= component * n && f->elementBytes() > best &&
+        !holdsOrder(*f)) {
       best = f->elementBytes();
       staging = f->storage();
     }
