@@ -73,15 +73,17 @@ TEST(Incompressible, SlipDecaysAtTheAnalyticRateAndMomentumIsKept) {
 struct DamBreak {
   double meanCompression = 0, maxVolumeError = 0;
   std::uint64_t parts = 0;
+  double densityEvaluationsPerPart = 0;
 };
 
 // transport_small.json's first `end` seconds under DFSPH with a largest step of 2 ms: the mean
 // compression, mean max(0, rho / rho_m - 1) over the particles and the steps, and the largest
 // volume error of a phase.
-DamBreak runDamBreak(double end, ExecutionPolicy policy = {}) {
-  Simulation sim(test::sceneFile("scenes/transport_small.json", {"model.pressure=dfsph", "time.cfl=null",
-                                                                 "time.step=0.002", "time.end=" + std::to_string(end)}),
-                 "transport_small", policy);
+DamBreak runDamBreak(double end, ExecutionPolicy policy = {}, const std::string& extra = "") {
+  std::vector<std::string> overrides{"model.pressure=dfsph", "time.cfl=null", "time.step=0.002",
+                                     "time.end=" + std::to_string(end)};
+  if (!extra.empty()) overrides.push_back(extra);
+  Simulation sim(test::sceneFile("scenes/transport_small.json", overrides), "transport_small", policy);
   MixtureSolver& s = sim.solver();
   DamBreak r;
   std::vector<double> v0(s.phases().count(), 0.0);
@@ -104,6 +106,8 @@ DamBreak runDamBreak(double end, ExecutionPolicy policy = {}) {
   const PressureReport& after = s.lastPressure();
   r.parts = after.parts - before.parts;
   r.meanCompression = (after.compressionSum - before.compressionSum) / double(r.parts);
+  r.densityEvaluationsPerPart =
+      double(after.densityIterationsTotal - before.densityIterationsTotal) / double(r.parts);
   return r;
 }
 
@@ -118,6 +122,21 @@ TEST(Incompressible, TheDamBreakKeepsItsDensityAndEveryPhaseItsVolume) {
   EXPECT_LT(r.maxVolumeError, 1e-4);
   // WCSPH's acoustic step is 0.18 ms here (3,300 steps in 0.6 s); the velocities allow fewer parts.
   EXPECT_LT(r.parts, 1500u);
+}
+
+// In the collapse the pressure of whole regions is missing at the start of a part, which the
+// relaxed Jacobi removes by about 1 % an evaluation: transport_small.json's first 0.2 s took 14.3
+// density evaluations per part with it alone and 7.4 with the Chebyshev semi-iteration, at the
+// same mean compression (1.25e-4 and 1.20e-4).
+TEST(Incompressible, TheChebyshevSemiIterationHalvesTheEvaluationsOfTheCollapse) {
+  const DamBreak jacobi = runDamBreak(0.2, {}, "model.incompressible.chebyshev=0");
+  const DamBreak chebyshev = runDamBreak(0.2);
+  RecordProperty("evaluations_per_part_jacobi", std::to_string(jacobi.densityEvaluationsPerPart));
+  RecordProperty("evaluations_per_part_chebyshev", std::to_string(chebyshev.densityEvaluationsPerPart));
+  EXPECT_GT(jacobi.densityEvaluationsPerPart, 10.0);
+  EXPECT_LT(chebyshev.densityEvaluationsPerPart, 0.6 * jacobi.densityEvaluationsPerPart);
+  EXPECT_LT(chebyshev.meanCompression, 1.1 * jacobi.meanCompression);
+  EXPECT_LT(chebyshev.maxVolumeError, 1e-4);
 }
 
 TEST(Incompressible, TheRunIsTheSameWhateverTheThreadCount) {

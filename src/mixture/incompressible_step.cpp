@@ -13,7 +13,9 @@
 // and the viscous force of 3 are kept as one force f_v, which 4 and 5 add to f(p).
 // Both solves are relaxed Jacobi that add pressure where the fluid would be compressed (Bender &
 // Koschier's form), starting from a share (warm_start, 0.8) of the last step's solution, and take
-// it away only where the fluid would be expanded by more than a band (release_expansion, 0.2 %).
+// it away only where the fluid would be expanded by more than a band (release_expansion, 0.2 %);
+// the density solve's updates from its third on are extrapolated (Chebyshev semi-iteration,
+// relaxedJacobi below).
 // Where a step leaves the fluid slightly expanded, its pressure then falls by a fifth per step
 // instead of to zero at once: a Jacobi that lets the pressure drop to zero wherever the fluid is
 // not compressed (a projected Jacobi) drops a column at rest into free fall whenever a step
@@ -30,6 +32,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <utility>
 
 #include "mixture/mixture_solver.hpp"
@@ -68,15 +71,54 @@ double meanOver(const ExecutionPolicy& policy, BlockReduction<double>& sum, Inde
 // pressure left alone where a few particles are compressed decays by warm_start every step
 // (transport_small.json blew up at 0.48 s when the first evaluation could end the solve).
 // Returns the evaluations.
+//
+// With `chebyshev` (rho > 0, and x the pressures update() changes, before the storage for the
+// iterate before the last), the updates from the kChebyshevFrom-th on are extrapolated from that
+// iterate (Golub & Varga's Chebyshev semi-iteration, as Wang 2015 applies it to projected
+// Jacobi): x <- max(0, before + w_k (J(x) - before)), w_k = 4 / (4 - rho^2 w_k-1), the first
+// 2 / (2 - rho^2). Jacobi damps a pressure missing over a whole region (an impact, a deep
+// column) by about 1 % an evaluation, the extrapolation by several times that; a solve that ends
+// within kChebyshevFrom evaluations, the usual case, is plain relaxed Jacobi. rho = 0.99 stopped
+// at the mean compression with the pressure of the hydrostatic check 30 and 44 % off (0.9: within
+// 2.4 %, as Jacobi), and the tank at rest gained energy (0.95: 1.8e-5 of it, bound 1e-5).
+struct Chebyshev {
+  double rho = 0;
+  std::span<Real> x, before;
+};
+constexpr int kChebyshevFrom = 3;
+
 template <class Evaluate, class Error, class Update>
 int relaxedJacobi(const ExecutionPolicy& policy, BlockReduction<double>& sum, Index n, int maxIterations,
-                  double tolerance, Evaluate&& evaluate, Error&& error, Update&& update) {
+                  double tolerance, Evaluate&& evaluate, Error&& error, Update&& update,
+                  const Chebyshev& chebyshev = {}) {
+  const bool extrapolate = chebyshev.rho > 0;
+  if (extrapolate && (chebyshev.x.size() < n || chebyshev.before.size() < n))
+    throw std::logic_error("relaxedJacobi: the Chebyshev semi-iteration needs its two iterates");
+  const double rho2 = chebyshev.rho * chebyshev.rho;
+  double w = 1;
   for (int it = 1;; ++it) {
     evaluate();
     if ((it >= 2 && meanOver(policy, sum, n, [&](Index i) { return std::max(Real(0), error(i)); }) <= tolerance) ||
         it >= maxIterations)
       return it;
-    forEachParticle(policy, n, [&](Index i) { update(i, error(i)); });
+    if (!extrapolate || it < kChebyshevFrom) {
+      if (extrapolate && it == kChebyshevFrom - 1)
+        forEachParticle(policy, n, [&](Index i) {
+          chebyshev.before[i] = chebyshev.x[i];
+          update(i, error(i));
+        });
+      else
+        forEachParticle(policy, n, [&](Index i) { update(i, error(i)); });
+      continue;
+    }
+    w = it == kChebyshevFrom ? 2 / (2 - rho2) : 4 / (4 - rho2 * w);
+    const Real wk = Real(w);
+    forEachParticle(policy, n, [&](Index i) {
+      const Real current = chebyshev.x[i], before = chebyshev.before[i];
+      update(i, error(i));
+      chebyshev.x[i] = std::max(Real(0), before + wk * (chebyshev.x[i] - before));
+      chebyshev.before[i] = current;
+    });
   }
 }
 
@@ -168,6 +210,7 @@ void MixtureSolver::addIncompressibleFields() {
   fields_.v = store_.add<Vec3>("v", 1, FieldRole::Scratch);
   fields_.wallGrad = store_.add<Vec3>("wallGrad", 1, FieldRole::Scratch);
   if (walls_->moves()) fields_.wallFlux = store_.add<Real>("wallFlux", 1, FieldRole::Scratch);
+  if (params_.incompressible.chebyshev > 0) fields_.pBefore = store_.add<Real>("pBefore", 1, FieldRole::Scratch);
   // The floor of A_i: half of b_i V0^2 sum_j |grad W_ij|^2 over a full cubic lattice of the
   // spacing. A droplet that barely touches the fluid has A_i -> 0, and its exact diagonal would give
   // it a pressure of order 1 / A_i that kicks it off. (transport_small.json as the tank settles: a
@@ -354,7 +397,8 @@ void MixtureSolver::solveDensity() {
         c.divergence();
       },
       [&](Index i) { return rho[i] / rhoM[i] + dt * div[i] - Real(1); },
-      [&](Index i, Real e) { p[i] = std::max(Real(0), p[i] + omega * release(e, band) * invDt2 / A[i]); });
+      [&](Index i, Real e) { p[i] = std::max(Real(0), p[i] + omega * release(e, band) * invDt2 / A[i]); },
+      Chebyshev{ip.chebyshev, p, store_.getIfAdded(fields_.pBefore)});
   if (!fv.empty()) forEachParticle(policy_, n, [&](Index i) { f[i] += fv[i]; });
   pressureReport_.densityIterationsTotal += std::uint64_t(it);
 }

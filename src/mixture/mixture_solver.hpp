@@ -53,6 +53,7 @@ struct FluidFields {
   FieldId<Vec3> v;         // the velocities the solves predict
   FieldId<Vec3> wallGrad;  // G_i = sum_b V_b grad W_ib
   FieldId<Real> wallFlux;  // c_i = sum_b V_b v_b . grad W_ib; only with moving walls
+  FieldId<Real> pBefore;   // the density solve's iterate before the last (Chebyshev); only if chebyshev > 0
 };
 
 // The parts of the steps and what the incompressible solves did (model.pressure = "dfsph").

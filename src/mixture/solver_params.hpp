@@ -27,6 +27,9 @@ struct IncompressibleParams {
   bool divergenceSolve = true;        // the divergence-free solve at the start of each step
   int maxIterations = 100;            // of each solve
   double relaxation = 0.7;            // omega of the Jacobi updates
+  // The spectral radius the density solve's Chebyshev semi-iteration assumes of its relaxed
+  // Jacobi, from the third update on (0: relaxed Jacobi throughout).
+  double chebyshev = 0.9;
   double warmStart = 0.8;             // a solve starts from this share of the last step's solution
   // Where an evaluation leaves the fluid expanded by more than this (relative density, or the
   // relative expansion in a step), the update takes pressure away again, down to zero.

@@ -137,6 +137,15 @@ Object<Scene> buildSceneSchema() {
                {.doc = "Evaluations of each solve at most (at least 2: one update).", .min = 2, .max = 10000})
       .number("relaxation", &IncompressibleParams::relaxation,
               {.unit = "", .doc = "omega of the relaxed Jacobi updates.", .min = 0, .max = 1, .minExclusive = true})
+      .number("chebyshev", &IncompressibleParams::chebyshev,
+              {.unit = "",
+               .doc = "From its third update on, the constant-density solve extrapolates each relaxed Jacobi "
+                      "update from the iterate two before (Chebyshev semi-iteration), with this as the spectral "
+                      "radius it assumes of the Jacobi: where the pressure of a whole region is still missing "
+                      "(an impact, a deep column), Jacobi alone takes tens of evaluations. 0: relaxed Jacobi "
+                      "throughout. A solve that ends within three evaluations is the same either way.",
+               .min = 0,
+               .max = 0.99})
       .number("warm_start", &IncompressibleParams::warmStart,
               {.unit = "",
                .doc = "Each solve starts from this share of the last step's pressure and only adds to it where the "
