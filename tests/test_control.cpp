@@ -170,10 +170,15 @@ TEST(Controls, APrescribedVelocityHoldsTheParticlesAndMovesPhaseVolumeAlongU) {
   Simulation sim(test::sceneFromJson(kHeld), "held");
   MixtureSolver& s = sim.solver();
   std::map<Index, Vec3> start;
+  std::map<Index, Real> startDensity;
   {
     const auto x = s.store().get(s.fields().x);
+    const auto rho = s.store().get(s.fields().rho);
     const auto id = s.store().get(s.fields().id);
-    for (Index i = 0; i < s.particleCount(); ++i) start[id[i]] = x[i];
+    for (Index i = 0; i < s.particleCount(); ++i) {
+      start[id[i]] = x[i];
+      startDensity[id[i]] = rho[i];
+    }
   }
   const MixtureDiagnostics d0 = diagnose(s);
   std::vector<double> redX{d0.centroid[0].x};
@@ -182,10 +187,14 @@ TEST(Controls, APrescribedVelocityHoldsTheParticlesAndMovesPhaseVolumeAlongU) {
     EXPECT_TRUE(s.heldLastStep());
     const auto x = s.store().get(s.fields().x);
     const auto u = s.store().get(s.fields().u);
+    const auto rho = s.store().get(s.fields().rho);
     const auto id = s.store().get(s.fields().id);
     for (Index i = 0; i < s.particleCount(); ++i) {
       ASSERT_EQ(x[i], start.at(id[i])) << "particle " << id[i] << " moved";
       ASSERT_EQ(u[i], Vec3{});
+      // The frames show the densities of frame 0 (a held step computes none, and its sort must
+      // not leave its order in rho's storage).
+      ASSERT_EQ(rho[i], startDensity.at(id[i])) << "particle " << id[i];
     }
     const MixtureDiagnostics d = diagnose(s);
     for (Index k = 0; k < 2; ++k) EXPECT_LT(std::abs(d.volume[k] / d0.volume[k] - 1), 1e-6) << "phase " << k;

@@ -15,7 +15,7 @@
 // Koschier's form), starting from a share (warm_start, 0.8) of the last step's solution, and take
 // it away only where the fluid would be expanded by more than a band (release_expansion, 0.2 %);
 // the density solve's updates from its third on are extrapolated (Chebyshev semi-iteration,
-// relaxedJacobi below).
+// relaxedJacobi below), which carries on the last changes, within the band too.
 // Where a step leaves the fluid slightly expanded, its pressure then falls by a fifth per step
 // instead of to zero at once: a Jacobi that lets the pressure drop to zero wherever the fluid is
 // not compressed (a projected Jacobi) drops a column at rest into free fall whenever a step
@@ -74,13 +74,14 @@ double meanOver(const ExecutionPolicy& policy, BlockReduction<double>& sum, Inde
 //
 // With `chebyshev` (rho > 0, and x the pressures update() changes, before the storage for the
 // iterate before the last), the updates from the kChebyshevFrom-th on are extrapolated from that
-// iterate (Golub & Varga's Chebyshev semi-iteration, as Wang 2015 applies it to projected
-// Jacobi): x <- max(0, before + w_k (J(x) - before)), w_k = 4 / (4 - rho^2 w_k-1), the first
-// 2 / (2 - rho^2). Jacobi damps a pressure missing over a whole region (an impact, a deep
-// column) by about 1 % an evaluation, the extrapolation by several times that; a solve that ends
-// within kChebyshevFrom evaluations, the usual case, is plain relaxed Jacobi. rho = 0.99 stopped
-// at the mean compression with the pressure of the hydrostatic check 30 and 44 % off (0.9: within
-// 2.4 %, as Jacobi), and the tank at rest gained energy (0.95: 1.8e-5 of it, bound 1e-5).
+// iterate (Golub & Varga's Chebyshev semi-iteration, as Wang 2015 accelerates the Jacobi of
+// projective and position-based dynamics): x <- max(0, before + w_k (J(x) - before)),
+// w_k = 4 / (4 - rho^2 w_k-1), the first 2 / (2 - rho^2). Jacobi damps a pressure missing over
+// a whole region (an impact, a deep column) by about 1 % an evaluation, the extrapolation by
+// several times that; a solve that ends within kChebyshevFrom evaluations, the usual case, is
+// plain relaxed Jacobi. rho = 0.99 stopped at the mean compression with the pressure of the
+// hydrostatic check 30 and 44 % off (0.9: within 2.4 %, as Jacobi), and the tank at rest gained
+// energy (0.95: 1.8e-5 of it, bound 1e-5).
 struct Chebyshev {
   double rho = 0;
   std::span<Real> x, before;
@@ -92,8 +93,8 @@ int relaxedJacobi(const ExecutionPolicy& policy, BlockReduction<double>& sum, In
                   double tolerance, Evaluate&& evaluate, Error&& error, Update&& update,
                   const Chebyshev& chebyshev = {}) {
   const bool extrapolate = chebyshev.rho > 0;
-  if (extrapolate && (chebyshev.x.size() < n || chebyshev.before.size() < n))
-    throw std::logic_error("relaxedJacobi: the Chebyshev semi-iteration needs its two iterates");
+  if (extrapolate && (chebyshev.rho >= 1 || chebyshev.x.size() < n || chebyshev.before.size() < n))
+    throw std::logic_error("relaxedJacobi: the Chebyshev semi-iteration needs rho < 1 and its two iterates");
   const double rho2 = chebyshev.rho * chebyshev.rho;
   double w = 1;
   for (int it = 1;; ++it) {
@@ -102,13 +103,11 @@ int relaxedJacobi(const ExecutionPolicy& policy, BlockReduction<double>& sum, In
         it >= maxIterations)
       return it;
     if (!extrapolate || it < kChebyshevFrom) {
-      if (extrapolate && it == kChebyshevFrom - 1)
-        forEachParticle(policy, n, [&](Index i) {
-          chebyshev.before[i] = chebyshev.x[i];
-          update(i, error(i));
-        });
-      else
-        forEachParticle(policy, n, [&](Index i) { update(i, error(i)); });
+      const bool keep = extrapolate && it == kChebyshevFrom - 1 && it + 1 < maxIterations;
+      forEachParticle(policy, n, [&](Index i) {
+        if (keep) chebyshev.before[i] = chebyshev.x[i];
+        update(i, error(i));
+      });
       continue;
     }
     w = it == kChebyshevFrom ? 2 / (2 - rho2) : 4 / (4 - rho2 * w);

@@ -187,7 +187,7 @@ void MixtureSolver::stepHeld(const Vec3d& velocity) {
     // Nothing moves, so the lists of the last held step still hold (but for fluid poured in).
     if (!heldLast_ || !emitters_.empty() || walls_->moves()) {
       if (!emitters_.empty()) emitFluid();
-      sortAndFindNeighbors();
+      sortAndFindNeighbors(/*densityFollows=*/false);  // a held step keeps rho: it computes no density
     }
   }
   {
@@ -248,17 +248,18 @@ std::span<const Vec3> MixtureSolver::controlAccelerations() {
   return accel;
 }
 
-void MixtureSolver::sortAndFindNeighbors() {
+void MixtureSolver::sortAndFindNeighbors(bool densityFollows) {
   // Fluid is removed a support radius beyond the domain: a particle pressed against a wall
   // that coincides with the domain's face may cross that face by a fraction of s.
   const double h = params_.supportRadius();
   const Box keep{params_.domain.lo - Vec3d(h, h, h), params_.domain.hi + Vec3d(h, h, h)};
   walls_->moveTo(policy_, grid_, time());  // moving walls at t^n
   // The cells' keys in alphaNext's storage: it holds the fractions before the last transport,
-  // which nothing reads again. The order in rho's, which the density computes again after the
+  // which nothing reads again. The order in rho's where the density computes rho again after the
   // neighbour search.
   sort_.sort(policy_, grid_, keep, std::as_const(store_).get(fields_.x), sinks_,
-             store_.scratchAs<Index>(fields_.alphaNext), store_.scratchAs<Index>(fields_.rho));
+             store_.scratchAs<Index>(fields_.alphaNext),
+             densityFollows ? store_.scratchAs<Index>(fields_.rho) : std::span<Index>{});
   if (sort_.removedCount() > 0) {
     // The removed particles' volumes, for the accounting (io/stats_writer.hpp), and who took them.
     const Index K = phases_.count();
@@ -507,6 +508,8 @@ void MixtureSolver::changeParams(const SolverParams& params) {
   const double t = time();
   if (params.pressure != params_.pressure)
     throw std::invalid_argument("changeParams: the pressure solver is fixed for a run");
+  if ((params.incompressible.chebyshev > 0) != fields_.pBefore.valid() && params.pressure == PressureSolver::Dfsph)
+    throw std::invalid_argument("changeParams: the Chebyshev semi-iteration is on or off for a run");
   params_ = params;
   dt_ = params_.timeStep;  // dtLast_ stays the step last taken, which the warm start scales from
   transport_ = PhaseTransport(params_.transport);

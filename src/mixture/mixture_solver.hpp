@@ -41,7 +41,7 @@ struct FluidFields {
   FieldId<Real> rhoM;   // rest density of the mixture, sum_k alpha_k rho_k
   FieldId<Index> id;    // stable particle id: 0..N0-1 at the start, then N0, N0+1, ... as emitted
   // Per step (scratch):
-  FieldId<Real> rho;        // density estimate rho_i (Eq. 11)
+  FieldId<Real> rho;        // density estimate rho_i (Eq. 11); the sort's order until it is computed
   FieldId<Real> p;          // pressure (Eq. 12); with DFSPH a state field, the density solve's warm start
   FieldId<Vec3> f;          // (F^p + F^v) / V_i
   FieldId<Vec3> drift;      // alpha_k u_mk of phases 0..K-2 (the last is minus their sum); f's storage if K = 2
@@ -167,7 +167,9 @@ class MixtureSolver {
   StageTimes advance();              // steps 0-9 by dt_
   int substepCount(double rest) const;  // parts of `rest` the velocities allow (1 with WCSPH)
   void emitFluid();                  // step 0 (sources)
-  void sortAndFindNeighbors();       // step 1
+  // Step 1. With densityFollows, the sort's order goes into rho's storage, which the density
+  // then writes again; a held step, which keeps its densities, lets the sort use its own.
+  void sortAndFindNeighbors(bool densityFollows = true);
   void computeDensityAndPressure();  // steps 2-3
   // Step 4 into f; without pressure (p not read): the viscous force alone, the walls'
   // pressure carrying neither gravity nor a moving wall's acceleration.

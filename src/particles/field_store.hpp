@@ -21,7 +21,8 @@
 namespace mixsph {
 
 // State fields carry the simulation from step to step and are permuted by the sort. Scratch
-// fields are recomputed every step before they are read; the sort only resizes them.
+// fields are recomputed every step before they are read; the sort only resizes them (and the
+// solver's sort keeps its keys and its order in two of them meanwhile, scratchAs).
 enum class FieldRole { State, Scratch };
 
 template <class T>
@@ -72,7 +73,8 @@ class FieldStore {
     return id.valid() ? get(id) : std::span<const T>{};
   }
   // A scratch field's storage as values of U, as many as it holds: for work done before the
-  // field is next written (the sort's cell keys, in the storage of the next fractions).
+  // field is next written (the sort's cell keys, in the storage of the next fractions, and its
+  // order, in the density's).
   template <class U, class T>
   std::span<U> scratchAs(FieldId<T> id) {
     static_assert(std::is_trivially_copyable_v<U> && alignof(U) <= alignof(T));
@@ -101,7 +103,8 @@ class FieldStore {
   // first order.size() particles (a shorter order removes particles). Scratch fields are
   // resized and left unspecified. Fields are reordered one component at a time through a
   // staging buffer of one component per particle, which is the storage of the largest
-  // scratch field when that is big enough: the reorder itself needs no memory of its own.
+  // scratch field when that is big enough and does not hold `order` itself: the reorder needs
+  // no memory of its own.
   void permute(const ExecutionPolicy& policy, std::span<const Index> order);
 
   // Every field, state and scratch, by name and bytes (a checkpoint), and back into a store
