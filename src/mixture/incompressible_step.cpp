@@ -62,8 +62,8 @@ double meanOver(const ExecutionPolicy& policy, BlockReduction<double>& sum, Inde
 
 // The relaxed Jacobi of both solves. evaluate() applies the current pressures (forces, predicted
 // velocities, their divergence); error(i) is then particle i's compression still to remove where
-// positive, its expansion where negative. update(i, r) changes the pressure by the share omega of
-// what removes r: the whole compression, and of an expansion what exceeds the release band, so
+// positive, its expansion where negative. update(i, r) is particle i's pressure x[i] changed by
+// the share omega of what removes r: the whole compression, and of an expansion what exceeds the release band, so
 // that an impact's pressure goes once the impact has been stopped, while a fluid at rest keeps
 // the warm start's (release() below). The loop stops after an evaluation whose mean compression is
 // within the tolerance, so that the pressures and the forces they give are those of that
@@ -72,8 +72,7 @@ double meanOver(const ExecutionPolicy& policy, BlockReduction<double>& sum, Inde
 // (transport_small.json blew up at 0.48 s when the first evaluation could end the solve).
 // Returns the evaluations.
 //
-// With `chebyshev` (rho > 0, and x the pressures update() changes, before the storage for the
-// iterate before the last), the updates from the kChebyshevFrom-th on are extrapolated from that
+// With `chebyshev` (rho > 0, and `before` the storage for the iterate before the last), the updates from the kChebyshevFrom-th on are extrapolated from that
 // iterate (Golub & Varga's Chebyshev semi-iteration, as Wang 2015 accelerates the Jacobi of
 // projective and position-based dynamics): x <- max(0, before + w_k (J(x) - before)),
 // w_k = 4 / (4 - rho^2 w_k-1), the first 2 / (2 - rho^2). Jacobi damps a pressure missing over
@@ -84,17 +83,17 @@ double meanOver(const ExecutionPolicy& policy, BlockReduction<double>& sum, Inde
 // energy (0.95: 1.8e-5 of it, bound 1e-5).
 struct Chebyshev {
   double rho = 0;
-  std::span<Real> x, before;
+  std::span<Real> before;
 };
 constexpr int kChebyshevFrom = 3;
 
 template <class Evaluate, class Error, class Update>
 int relaxedJacobi(const ExecutionPolicy& policy, BlockReduction<double>& sum, Index n, int maxIterations,
-                  double tolerance, Evaluate&& evaluate, Error&& error, Update&& update,
+                  double tolerance, std::span<Real> x, Evaluate&& evaluate, Error&& error, Update&& update,
                   const Chebyshev& chebyshev = {}) {
   const bool extrapolate = chebyshev.rho > 0;
-  if (extrapolate && (chebyshev.rho >= 1 || chebyshev.x.size() < n || chebyshev.before.size() < n))
-    throw std::logic_error("relaxedJacobi: the Chebyshev semi-iteration needs rho < 1 and its two iterates");
+  if (extrapolate && (chebyshev.rho >= 1 || chebyshev.before.size() < n))
+    throw std::logic_error("relaxedJacobi: the Chebyshev semi-iteration needs rho < 1 and the iterate before");
   const double rho2 = chebyshev.rho * chebyshev.rho;
   double w = 1;
   for (int it = 1;; ++it) {
@@ -105,17 +104,16 @@ int relaxedJacobi(const ExecutionPolicy& policy, BlockReduction<double>& sum, In
     if (!extrapolate || it < kChebyshevFrom) {
       const bool keep = extrapolate && it == kChebyshevFrom - 1 && it + 1 < maxIterations;
       forEachParticle(policy, n, [&](Index i) {
-        if (keep) chebyshev.before[i] = chebyshev.x[i];
-        update(i, error(i));
+        if (keep) chebyshev.before[i] = x[i];
+        x[i] = update(i, error(i));
       });
       continue;
     }
     w = it == kChebyshevFrom ? 2 / (2 - rho2) : 4 / (4 - rho2 * w);
     const Real wk = Real(w);
     forEachParticle(policy, n, [&](Index i) {
-      const Real current = chebyshev.x[i], before = chebyshev.before[i];
-      update(i, error(i));
-      chebyshev.x[i] = std::max(Real(0), before + wk * (chebyshev.x[i] - before));
+      const Real current = x[i], before = chebyshev.before[i];
+      x[i] = std::max(Real(0), before + wk * (update(i, error(i)) - before));
       chebyshev.before[i] = current;
     });
   }
@@ -296,14 +294,14 @@ void MixtureSolver::solveDivergence() {
   forEachParticle(policy_, n, [&](Index i) { q[i] = active(i) ? gamma * q[i] : Real(0); });
   // div_i dt, the compression the velocities would bring in a step, where the solve acts.
   const int it = relaxedJacobi(
-      policy_, errorSum_, n, ip.maxIterations, ip.divergenceTolerance,
+      policy_, errorSum_, n, ip.maxIterations, ip.divergenceTolerance, q,
       [&] {
         c.force();
         forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + f[i] * b(i); });
         c.divergence();
       },
       [&](Index i) { return active(i) ? div[i] * dt : Real(0); },
-      [&](Index i, Real e) { q[i] = std::max(Real(0), q[i] + omega * release(e, band) / (dt * A[i])); });
+      [&](Index i, Real e) { return std::max(Real(0), q[i] + omega * release(e, band) / (dt * A[i])); });
   pressureReport_.divergenceIterationsTotal += std::uint64_t(it);
   if (fields_.fv.valid()) {
     // The equilibrium model's drift reads the whole acceleration of the mixture: the impulse
@@ -386,7 +384,7 @@ void MixtureSolver::solveDensity() {
   forEachParticle(policy_, n, [&](Index i) { p[i] *= gamma; });
   // rho / rho_m after the step, as far as it exceeds 1.
   const int it = relaxedJacobi(
-      policy_, errorSum_, n, ip.maxIterations, ip.densityTolerance,
+      policy_, errorSum_, n, ip.maxIterations, ip.densityTolerance, p,
       [&] {
         c.force();
         forEachParticle(policy_, n, [&](Index i) {
@@ -396,8 +394,8 @@ void MixtureSolver::solveDensity() {
         c.divergence();
       },
       [&](Index i) { return rho[i] / rhoM[i] + dt * div[i] - Real(1); },
-      [&](Index i, Real e) { p[i] = std::max(Real(0), p[i] + omega * release(e, band) * invDt2 / A[i]); },
-      Chebyshev{ip.chebyshev, p, store_.getIfAdded(fields_.pBefore)});
+      [&](Index i, Real e) { return std::max(Real(0), p[i] + omega * release(e, band) * invDt2 / A[i]); },
+      Chebyshev{ip.chebyshev, store_.getIfAdded(fields_.pBefore)});
   if (!fv.empty()) forEachParticle(policy_, n, [&](Index i) { f[i] += fv[i]; });
   pressureReport_.densityIterationsTotal += std::uint64_t(it);
 }
