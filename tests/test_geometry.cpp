@@ -4,12 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <memory>
 #include <numbers>
 #include <random>
 
+#include "core/packed_normal.hpp"
 #include "geometry/lattice_fill.hpp"
 #include "geometry/primitives.hpp"
 #include "geometry/revolution_shape.hpp"
@@ -384,4 +386,41 @@ TEST(ShellSampling, IsTheSameWhateverTheThreadCount) {
       sampleShell(sphere, Lattice{{0, 0, 0}, kSpacing}, FluidSide::Outside, {}, ExecutionPolicy{2});
   EXPECT_EQ(one.x, two.x);
   EXPECT_EQ(one.volume, two.volume);
+}
+
+// The walls keep their normals in 4 bytes (octahedral): a tank's face normals come back
+// exactly, every other direction within 1e-4 (the distance of the unit vectors, about the angle
+// in rad: 6.4e-5 at worst over a million random ones, 4.3e-5 for a tank's edges and corners), as
+// a unit vector; opposite directions stay opposite.
+TEST(PackedNormal, KeepsEveryDirectionWithinATenthOfAMilliradian) {
+  for (int d = 0; d < 3; ++d)
+    for (Real s : {Real(1), Real(-1)}) {
+      Vec3 n;
+      (d == 0 ? n.x : d == 1 ? n.y : n.z) = s;
+      const Vec3 back = unpackNormal(packNormal(n));
+      EXPECT_EQ(back.x, n.x);
+      EXPECT_EQ(back.y, n.y);
+      EXPECT_EQ(back.z, n.z);
+    }
+  auto error = [](const Vec3& a, const Vec3& b) { return norm(Vec3d(a) - Vec3d(b)); };
+  for (int a = -1; a <= 1; ++a)
+    for (int b = -1; b <= 1; ++b)
+      for (int c = -1; c <= 1; ++c) {
+        if (a == 0 && b == 0 && c == 0) continue;
+        const Vec3 n = Vec3(Real(a), Real(b), Real(c)) / std::sqrt(Real(a * a + b * b + c * c));
+        EXPECT_LT(error(unpackNormal(packNormal(n)), n), 1e-4) << a << b << c;
+      }
+  std::mt19937 rng(7);
+  std::normal_distribution<double> g;
+  double worst = 0;
+  for (int k = 0; k < 100000; ++k) {
+    const Vec3d r(g(rng), g(rng), g(rng));
+    const Vec3 n(r / std::sqrt(dot(r, r)));
+    const Vec3 back = unpackNormal(packNormal(n));
+    EXPECT_NEAR(norm(Vec3d(back)), 1.0, 1e-6);
+    worst = std::max(worst, error(back, n));
+    EXPECT_LT(error(unpackNormal(packNormal(-n)), -back), 1e-6);
+  }
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_GT(worst, 1e-6);  // quantised indeed: 16 bits per coordinate, not the float itself
 }

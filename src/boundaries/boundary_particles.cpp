@@ -21,16 +21,17 @@ void BoundaryParticles::prepare(const ExecutionPolicy& policy, const UniformGrid
   const Box everywhere{Vec3d(-1e300, -1e300, -1e300), Vec3d(1e300, 1e300, 1e300)};
   sort.sort(policy, grid, everywhere, x_.view());
   {
-    Vec3Columns x, normal;
+    Vec3Columns x;
+    std::vector<PackedNormal> normal(normal_.size());
     std::vector<Real> volume(volume_.size());
     const auto order = sort.order();
     for (Index i = 0; i < order.size(); ++i) {
       x.push_back(x_[order[i]]);
-      normal.push_back(normal_[order[i]]);
+      normal[i] = normal_[order[i]];
       volume[i] = volume_[order[i]];
     }
     x_ = std::move(x);
-    normal_ = std::move(normal);
+    normal_.swap(normal);
     volume_.swap(volume);
   }
   cellStart_.assign(sort.cellStart().begin(), sort.cellStart().end());

@@ -19,6 +19,7 @@
 #include <span>
 #include <vector>
 
+#include "core/packed_normal.hpp"
 #include "core/parallel.hpp"
 #include "core/vec3_array.hpp"
 #include "kernels/cubic_spline.hpp"
@@ -44,7 +45,8 @@ struct WallSamples {
 // What the walls' density and force loops read of a set of samples, sorted by cell: positions,
 // normals, volumes and, for moving walls, velocities and accelerations (empty for static walls).
 struct WallSampleView {
-  ConstVec3ArrayView x, normal;
+  ConstVec3ArrayView x;
+  std::span<const PackedNormal> normal;
   std::span<const Real> volume;
   std::span<const Vec3> velocity, acceleration;
 };
@@ -52,17 +54,19 @@ struct WallSampleView {
 class BoundaryParticles {
  public:
   BoundaryParticles() = default;
-  explicit BoundaryParticles(WallSamples samples)
-      : x_(samples.x), normal_(samples.normal), volume_(std::move(samples.volume)) {}
+  explicit BoundaryParticles(WallSamples samples) : x_(samples.x), volume_(std::move(samples.volume)) {
+    normal_.reserve(samples.normal.size());
+    for (const Vec3& n : samples.normal) normal_.push_back(packNormal(n));
+  }
 
   Index size() const { return x_.size(); }
   ConstVec3ArrayView positions() const { return x_.view(); }
   std::span<const Real> volumes() const { return volume_; }
-  ConstVec3ArrayView normals() const { return normal_.view(); }
+  std::span<const PackedNormal> normals() const { return normal_; }
   std::span<const Index> cellStart() const { return cellStart_; }
   // Per grid cell, whether a wall particle is in reach (targetsNearCells).
   std::span<const std::uint8_t> cellsNearWalls() const { return near_; }
-  WallSampleView view() const { return {x_.view(), normal_.view(), volume_, {}, {}}; }
+  WallSampleView view() const { return {x_.view(), normal_, volume_, {}, {}}; }
 
   // Sorts the particles by cell of `grid` (the grid the fluid is searched with) and computes
   // the Akinci volumes for fluid spacing s. Called once for static walls.
@@ -72,7 +76,8 @@ class BoundaryParticles {
   static Real flatWallGamma(const CubicSplineKernel& kernel, Real spacing);
 
  private:
-  Vec3Columns x_, normal_;  // columns: the force loop reads them lane by lane
+  Vec3Columns x_;  // columns: the force loop reads them lane by lane
+  std::vector<PackedNormal> normal_;
   std::vector<Real> volume_;
   std::vector<Index> cellStart_;
   std::vector<std::uint8_t> near_;

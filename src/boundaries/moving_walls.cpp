@@ -23,11 +23,12 @@ void MovingWalls::prepare(const ExecutionPolicy& policy, const UniformGrid& grid
   for (std::size_t w = 0; w < pending_.size(); ++w) {
     BoundaryParticles wall(std::move(pending_[w]));
     wall.prepare(policy, grid, kernel, spacing);
-    const ConstVec3ArrayView x = wall.positions(), n = wall.normals();
+    const ConstVec3ArrayView x = wall.positions();
+    const std::span<const PackedNormal> n = wall.normals();
     for (Index b = 0; b < wall.size(); ++b) {
       wallOf_.push_back(Index(w));
       x0_.push_back(Vec3d(x[b]));
-      n0_.push_back(Vec3d(n[b]));
+      n0_.push_back(Vec3d(unpackNormal(n[b])));
       volume0_.push_back(wall.volumes()[b]);
       reference_.push_back(x[b]);
     }
@@ -61,11 +62,11 @@ void MovingWalls::place(const ExecutionPolicy& policy, const UniformGrid& grid, 
   const Box everywhere{Vec3d(-1e300, -1e300, -1e300), Vec3d(1e300, 1e300, 1e300)};
   sort_.sort(policy, grid, everywhere, placed_.view());
   const auto order = sort_.order();
-  const Vec3ArrayView x = x_.view(), normal = normal_.view();
+  const Vec3ArrayView x = x_.view();
   forEachParticle(policy, n, [&](Index i) {
     const Index b = order[i];
     x.set(i, placed[b]);
-    normal.set(i, placedNormal_[b]);
+    normal_[i] = packNormal(placedNormal_[b]);
     volume_[i] = volume0_[b];
     velocity_[i] = placedVelocity_[b];
     acceleration_[i] = placedAcceleration_[b];
@@ -93,9 +94,10 @@ void MovingWalls::place(const ExecutionPolicy& policy, const UniformGrid& grid, 
 }
 
 std::size_t MovingWalls::allocatedBytes() const {
+  // x0_ and n0_; reference_, placed_ and x_ (columns); volume0_ and volume_; the five Vec3 arrays.
   return x0_.capacity() * 2 * sizeof(Vec3d) + wallOf_.capacity() * sizeof(Index) +
-         size() * (9 * sizeof(Real) + 7 * sizeof(Vec3)) + sort_.allocatedBytes() + near_.capacity() +
-         marked_.capacity() * sizeof(Index);
+         size() * (11 * sizeof(Real) + 5 * sizeof(Vec3) + sizeof(PackedNormal)) + sort_.allocatedBytes() +
+         near_.capacity() + marked_.capacity() * sizeof(Index);
 }
 
 }  // namespace mixsph

@@ -29,9 +29,7 @@ class MovingWalls {
   void place(const ExecutionPolicy& policy, const UniformGrid& grid, double t);
 
   // The placed samples, sorted by cell of the grid (valid after place()).
-  WallSampleView view() const {
-    return {x_.view(), normal_.view(), volume_, velocity_, acceleration_};
-  }
+  WallSampleView view() const { return {x_.view(), normal_, volume_, velocity_, acceleration_}; }
   std::span<const Index> cellStart() const { return sort_.cellStart(); }
   std::span<const std::uint8_t> cellsNearWalls() const { return near_; }
   // Reference positions (the poses the scene built), for the grid's extent.
@@ -52,7 +50,8 @@ class MovingWalls {
   Vec3Columns placed_;
   std::vector<Vec3> placedVelocity_, placedAcceleration_, placedNormal_;
   CellSort sort_;
-  Vec3Columns x_, normal_;
+  Vec3Columns x_;
+  std::vector<PackedNormal> normal_;
   std::vector<Real> volume_;
   std::vector<Vec3> velocity_, acceleration_;
   std::vector<std::uint8_t> near_;

@@ -159,7 +159,7 @@ void ParticleWalls::addForcesWith(const WallSampleView& walls, const NeighborLis
         // "per unit volume": free slip (eta, normal relative velocity) and friction (eta_w).
         Vec3 u_ib = ui;
         if constexpr (Moving) u_ib -= vb[b];
-        const Vec3 n{nb.x[b], nb.y[b], nb.z[b]};
+        const Vec3 n = unpackNormal(nb[b]);
         Real damping = eta * std::min(dot(u_ib, n) * dot(n, x_ib), Real(0));  // normal approach
         if constexpr (Friction) damping += etaW * std::min(dot(u_ib, x_ib), Real(0));
         s += rhoMi * Vb[b] * damping / (r2 + in.epsH2);
@@ -174,8 +174,9 @@ void ParticleWalls::addForcesWith(const WallSampleView& walls, const NeighborLis
 }
 
 std::size_t ParticleWalls::allocatedBytes() const {
-  return neighbors_.allocatedBytes() + particles_.size() * (7 * sizeof(Real)) + particles_.cellsNearWalls().size() +
-         particles_.cellStart().size() * sizeof(Index) + movingNeighbors_.allocatedBytes() + moving_.allocatedBytes();
+  return neighbors_.allocatedBytes() + particles_.size() * (4 * sizeof(Real) + sizeof(PackedNormal)) +
+         particles_.cellsNearWalls().size() + particles_.cellStart().size() * sizeof(Index) +
+         movingNeighbors_.allocatedBytes() + moving_.allocatedBytes();
 }
 
 }  // namespace mixsph
