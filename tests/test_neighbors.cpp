@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <random>
 #include <set>
 #include <string>
@@ -485,4 +486,35 @@ TEST(Storage, GrowsToTheRequestWithItsSpareOnly) {
   growKeeping(v, 4000);
   EXPECT_EQ(v.capacity(), 4500u);
   for (Index i = 0; i < 3300; ++i) ASSERT_EQ(v[i], i);
+}
+
+// The record and Vec3 reads of the solves' pair loops give what reading the values one by one
+// gives, for every lane, the last particle included (whose Vec3 a 16-byte load would read past).
+TEST(NeighborLanes, RecordAndVec3ReadsGiveEachLanesValues) {
+  constexpr Index n = 13;
+  std::vector<Real> records(4 * n);
+  std::vector<Vec3> v(n);
+  for (Index i = 0; i < n; ++i) {
+    for (int c = 0; c < 4; ++c) records[4 * i + c] = Real(10 * i + c);
+    v[i] = Vec3(Real(i), Real(-1.0 * i), Real(0.5 * i));
+  }
+  const Index js[kLanes] = {n - 1, 0, 5, n - 1, 7, 2, 11, 3};
+  Real a[kLanes], b[kLanes], c[kLanes], d[kLanes];
+  gatherRecords(records.data(), js, a, b, c, d);
+  for (int t = 0; t < kLanes; ++t) {
+    EXPECT_EQ(a[t], records[4 * js[t]]) << t;
+    EXPECT_EQ(b[t], records[4 * js[t] + 1]) << t;
+    EXPECT_EQ(c[t], records[4 * js[t] + 2]) << t;
+    EXPECT_EQ(d[t], records[4 * js[t] + 3]) << t;
+  }
+  // The Vec3 span ends at its last element (a copy of exactly n), so that a read past it shows
+  // under the sanitizers.
+  const std::unique_ptr<Vec3[]> exact(new Vec3[n]);
+  std::copy(v.begin(), v.end(), exact.get());
+  gatherVec3(std::span<const Vec3>(exact.get(), n), js, a, b, c);
+  for (int t = 0; t < kLanes; ++t) {
+    EXPECT_EQ(a[t], v[js[t]].x) << t;
+    EXPECT_EQ(b[t], v[js[t]].y) << t;
+    EXPECT_EQ(c[t], v[js[t]].z) << t;
+  }
 }

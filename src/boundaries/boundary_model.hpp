@@ -55,6 +55,10 @@ class BoundaryModel {
     // Whether p pushes at all: false for a force without pressure (DFSPH's viscous force), where
     // p is not read (it may be empty) and p_b is zero.
     bool pressure = true;
+    // The fluid's positions again, four Reals per particle with x_i first (the pressure solves'
+    // points, mixture/pressure_solve.hpp), for the extrapolation's pass over the fluid
+    // neighbours; empty: it reads x.
+    std::span<const Real> fluidPoints{};
   };
   virtual void addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
                          std::span<Vec3> f) const = 0;

@@ -129,15 +129,26 @@ void ParticleWalls::addForcesWith(const WallSampleView& walls, const NeighborLis
     Vec3 xBase = xi;
     if constexpr (Extrapolated) {
       Real sw[kLanes] = {}, sp[kLanes] = {}, sx[kLanes] = {}, sy[kLanes] = {}, sz[kLanes] = {};
-      forEachNeighborLane(*in.fluidNeighbors, i, [&](int t, Index j, Real w) {
-        const Real dx = in.x.x[j] - xi.x, dy = in.x.y[j] - xi.y, dz = in.x.z[j] - xi.z;
+      auto add = [&](int t, Index j, Real dx, Real dy, Real dz, Real w) {
         const Real Wij = w * kernel.W(std::sqrt(dx * dx + dy * dy + dz * dz));
         sw[t] += Wij;
         sp[t] += Wij * in.p[j];
         sx[t] += Wij * dx;
         sy[t] += Wij * dy;
         sz[t] += Wij * dz;
-      });
+      };
+      if (!in.fluidPoints.empty()) {
+        forEachNeighborGroup(*in.fluidNeighbors, i, [&](const Index* js, int m, Index) {
+          alignas(32) Real xj[kLanes], yj[kLanes], zj[kLanes], rest[kLanes];
+          gatherRecords(in.fluidPoints.data(), js, xj, yj, zj, rest);
+          for (int t = 0; t < kLanes; ++t)
+            add(t, js[t], xj[t] - xi.x, yj[t] - xi.y, zj[t] - xi.z, t < m ? Real(1) : Real(0));
+        });
+      } else {
+        forEachNeighborLane(*in.fluidNeighbors, i, [&](int t, Index j, Real w) {
+          add(t, j, in.x.x[j] - xi.x, in.x.y[j] - xi.y, in.x.z[j] - xi.z, w);
+        });
+      }
       const Real W0 = kernel.W0(), sumW = W0 + laneSum(sw);
       pBase = (W0 * pi + laneSum(sp)) / sumW;
       xBase = xi + laneSum(sx, sy, sz) / sumW;

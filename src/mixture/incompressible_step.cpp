@@ -143,7 +143,7 @@ struct SolveScratch {
 struct MixtureSolver::SolveContext {
   const MixtureSolver& solver;
   ConstVec3ArrayView x;
-  std::span<const Real> rho, rhoM, wallFlux;
+  std::span<const Real> rho, rhoM, wallFlux, points;
   InverseDensity b;
   std::span<const Vec3> wallGrad;
   std::span<Vec3> f, v;
@@ -160,6 +160,7 @@ struct MixtureSolver::SolveContext {
         rho(std::as_const(s.store_).get(s.fields_.rho)),
         rhoM(std::as_const(s.store_).get(s.fields_.rhoM)),
         wallFlux(std::as_const(s.store_).getIfAdded(s.fields_.wallFlux)),
+        points(std::as_const(s.store_).get(s.fields_.points)),
         b(s.inverseDensity()),
         wallGrad(std::as_const(s.store_).get(s.fields_.wallGrad)),
         f(s.store_.get(s.fields_.f)),
@@ -177,16 +178,17 @@ struct MixtureSolver::SolveContext {
               0,
               Real(s.params_.epsilon) * s.kernel_.supportRadius() * s.kernel_.supportRadius(),
               gravity,
-              !impulse} {}
+              !impulse,
+              true,
+              points} {}
 
   void force() const {
-    computePressureForce(solver.policy_, solver.kernel_, Real(solver.params_.restVolume()), solver.neighbors_, x, rho,
-                         rhoM, walls.p, f);
+    computePressureForce(solver.policy_, solver.kernel_, solver.neighbors_, points, walls.p, f);
     solver.walls_->addForces(solver.policy_, solver.kernel_, walls, f);
   }
   void divergence() const {
-    computeVelocityDivergence(solver.policy_, solver.kernel_, Real(solver.params_.restVolume()), solver.neighbors_, x,
-                              v, wallGrad, wallFlux, div);
+    computeVelocityDivergence(solver.policy_, solver.kernel_, Real(solver.params_.restVolume()), solver.neighbors_,
+                              points, v, wallGrad, wallFlux, div);
   }
 };
 
@@ -208,6 +210,7 @@ void MixtureSolver::addIncompressibleFields() {
   fields_.wallGrad = store_.add<Vec3>("wallGrad", 1, FieldRole::Scratch);
   if (walls_->moves()) fields_.wallFlux = store_.add<Real>("wallFlux", 1, FieldRole::Scratch);
   if (params_.incompressible.chebyshev > 0) fields_.pBefore = store_.add<Real>("pBefore", 1, FieldRole::Scratch);
+  fields_.points = store_.add<Real>("points", kSolvePointReals, FieldRole::Scratch);
   // The floor of A_i: half of b_i V0^2 sum_j |grad W_ij|^2 over a full cubic lattice of the
   // spacing. A droplet that barely touches the fluid has A_i -> 0, and its exact diagonal would give
   // it a pressure of order 1 / A_i that kicks it off. (transport_small.json as the tank settles: a
@@ -265,9 +268,10 @@ void MixtureSolver::prepareSolves() {
   const FieldStore& s = store_;
   walls_->velocityGradients(policy_, kernel_, s.get(fields_.x), store_.get(fields_.wallGrad),
                             store_.getIfAdded(fields_.wallFlux));
+  const Real V0 = Real(params_.restVolume());
+  writeSolvePoints(policy_, V0, s.get(fields_.x), rho, s.get(fields_.rhoM), store_.get(fields_.points));
   const auto A = scratch.diagonal;
-  computeSolveDiagonal(policy_, kernel_, Real(params_.restVolume()), neighbors_, s.get(fields_.x), rho,
-                       s.get(fields_.rhoM), b, s.get(fields_.wallGrad), A);
+  computeSolveDiagonal(policy_, kernel_, V0, neighbors_, s.get(fields_.points), b, s.get(fields_.wallGrad), A);
   const Real floor = Real(jacobiFloor_);
   forEachParticle(policy_, store_.size(), [&](Index i) { A[i] = std::max(A[i], floor * b[i]); });
   const auto rhoM = s.get(fields_.rhoM);

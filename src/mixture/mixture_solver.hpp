@@ -54,6 +54,7 @@ struct FluidFields {
   FieldId<Vec3> wallGrad;  // G_i = sum_b V_b grad W_ib
   FieldId<Real> wallFlux;  // c_i = sum_b V_b v_b . grad W_ib; only with moving walls
   FieldId<Real> pBefore;   // the density solve's iterate before the last (Chebyshev); only if chebyshev > 0
+  FieldId<Real> points;    // x_i and V_i, kSolvePointReals per particle (mixture/pressure_solve.hpp)
 };
 
 // The parts of the steps and what the incompressible solves did (model.pressure = "dfsph").

@@ -4,21 +4,56 @@
 
 namespace mixsph {
 
-void computeSolveDiagonal(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, Real V0,
-                          const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Real> rho,
-                          std::span<const Real> rhoM, std::span<const Real> b, std::span<const Vec3> wallGrad,
-                          std::span<Real> diagonal) {
-  const CubicSplineKernel kernel = kernelRef;  // a local copy stays in registers
+namespace {
+
+// Particle i's point: x_i and V_i.
+struct SolvePoint {
+  Vec3 x;
+  Real V;
+};
+inline SolvePoint solvePoint(std::span<const Real> points, Index i) {
+  const Real* r = &points[std::size_t(i) * kSolvePointReals];
+  return {{r[0], r[1], r[2]}, r[3]};
+}
+
+// fn(t, x_ij, V_j, w) for every lane of every group of i's neighbours, their points read a group
+// at a time.
+template <class Fn>
+inline void forEachNeighborPoint(const NeighborList& neighbors, std::span<const Real> points, Index i, const Vec3& xi,
+                                 Fn&& fn) {
+  forEachNeighborGroup(neighbors, i, [&](const Index* js, int m, Index) {
+    alignas(32) Real xj[kLanes], yj[kLanes], zj[kLanes], Vj[kLanes];
+    gatherRecords(points.data(), js, xj, yj, zj, Vj);
+    for (int t = 0; t < kLanes; ++t)
+      fn(t, js[t], Vec3(xi.x - xj[t], xi.y - yj[t], xi.z - zj[t]), Vj[t], t < m ? Real(1) : Real(0));
+  });
+}
+
+}  // namespace
+
+void writeSolvePoints(const ExecutionPolicy& policy, Real V0, ConstVec3ArrayView x, std::span<const Real> rho,
+                      std::span<const Real> rhoM, std::span<Real> points) {
   forEachParticle(policy, x.size(), [&](Index i) {
-    const Vec3 xi = x[i];
+    Real* r = &points[std::size_t(i) * kSolvePointReals];
+    r[0] = x.x[i];
+    r[1] = x.y[i];
+    r[2] = x.z[i];
+    r[3] = V0 * rhoM[i] / rho[i];
+  });
+}
+
+void computeSolveDiagonal(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, Real V0,
+                          const NeighborList& neighbors, std::span<const Real> points, std::span<const Real> b,
+                          std::span<const Vec3> wallGrad, std::span<Real> diagonal) {
+  const CubicSplineKernel kernel = kernelRef;  // a local copy stays in registers
+  forEachParticle(policy, Index(points.size() / kSolvePointReals), [&](Index i) {
+    const SolvePoint pi = solvePoint(points, i);
     Real sx[kLanes] = {}, sy[kLanes] = {}, sz[kLanes] = {};  // V0 sum_j grad W_ij
     Real px[kLanes] = {}, py[kLanes] = {}, pz[kLanes] = {};  // sum_j V_j grad W_ij
     Real sq[kLanes] = {};                                    // sum_j b_j |grad W_ij|^2
-    forEachNeighborLane(neighbors, i, [&](int t, Index j, Real w) {
-      const Vec3 x_ij = xi - x[j];
+    forEachNeighborPoint(neighbors, points, i, pi.x, [&](int t, Index j, const Vec3& x_ij, Real Vj, Real w) {
       const Real r2 = squaredNorm(x_ij);
       const Real g = w * kernel.gradFactor(std::sqrt(r2));
-      const Real Vj = V0 * rhoM[j] / rho[j];
       sx[t] += g * x_ij.x;
       sy[t] += g * x_ij.y;
       sz[t] += g * x_ij.z;
@@ -30,23 +65,21 @@ void computeSolveDiagonal(const ExecutionPolicy& policy, const CubicSplineKernel
     const Vec3 G = wallGrad[i];
     const Vec3 S = laneSum(sx, sy, sz) * V0 + G;
     const Vec3 P = laneSum(px, py, pz) + G * Real(2);
-    const Real Vi = V0 * rhoM[i] / rho[i];
-    diagonal[i] = b[i] * dot(S, P) + V0 * Vi * laneSum(sq);
+    diagonal[i] = b[i] * dot(S, P) + V0 * pi.V * laneSum(sq);
   });
 }
 
-void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, Real V0,
-                          const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Real> rho,
-                          std::span<const Real> rhoM, std::span<const Real> p, std::span<Vec3> f) {
+void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef,
+                          const NeighborList& neighbors, std::span<const Real> points, std::span<const Real> p,
+                          std::span<Vec3> f) {
   const CubicSplineKernel kernel = kernelRef;
-  forEachParticle(policy, x.size(), [&](Index i) {
-    const Vec3 xi = x[i];
+  forEachParticle(policy, Index(points.size() / kSolvePointReals), [&](Index i) {
+    const Vec3 xi = solvePoint(points, i).x;
     const Real pi = p[i];
     Real fx[kLanes] = {}, fy[kLanes] = {}, fz[kLanes] = {};
-    forEachNeighborLane(neighbors, i, [&](int t, Index j, Real w) {
-      const Vec3 x_ij = xi - x[j];
+    forEachNeighborPoint(neighbors, points, i, xi, [&](int t, Index j, const Vec3& x_ij, Real Vj, Real w) {
       const Real g = kernel.gradFactor(std::sqrt(squaredNorm(x_ij)));
-      const Real s = -w * g * (V0 * rhoM[j] / rho[j]) * (pi + p[j]);
+      const Real s = -w * g * Vj * (pi + p[j]);
       fx[t] += s * x_ij.x;
       fy[t] += s * x_ij.y;
       fz[t] += s * x_ij.z;
@@ -56,16 +89,22 @@ void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel
 }
 
 void computeVelocityDivergence(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, Real V0,
-                               const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Vec3> v,
+                               const NeighborList& neighbors, std::span<const Real> points, std::span<const Vec3> v,
                                std::span<const Vec3> wallGrad, std::span<const Real> wallFlux, std::span<Real> div) {
   const CubicSplineKernel kernel = kernelRef;
-  forEachParticle(policy, x.size(), [&](Index i) {
-    const Vec3 xi = x[i], vi = v[i];
+  forEachParticle(policy, Index(points.size() / kSolvePointReals), [&](Index i) {
+    const Vec3 xi = solvePoint(points, i).x, vi = v[i];
     Real sum[kLanes] = {};
-    forEachNeighborLane(neighbors, i, [&](int t, Index j, Real w) {
-      const Vec3 x_ij = xi - x[j];
-      const Real g = kernel.gradFactor(std::sqrt(squaredNorm(x_ij)));
-      sum[t] += w * g * dot(vi - v[j], x_ij);
+    forEachNeighborGroup(neighbors, i, [&](const Index* js, int m, Index) {
+      alignas(32) Real xj[kLanes], yj[kLanes], zj[kLanes], Vj[kLanes], vx[kLanes], vy[kLanes], vz[kLanes];
+      gatherRecords(points.data(), js, xj, yj, zj, Vj);
+      gatherVec3(v, js, vx, vy, vz);
+      for (int t = 0; t < kLanes; ++t) {
+        const Real w = t < m ? Real(1) : Real(0);
+        const Vec3 x_ij(xi.x - xj[t], xi.y - yj[t], xi.z - zj[t]);
+        const Real g = kernel.gradFactor(std::sqrt(squaredNorm(x_ij)));
+        sum[t] += w * g * dot(vi - Vec3(vx[t], vy[t], vz[t]), x_ij);
+      }
     });
     div[i] = V0 * laneSum(sum) + dot(vi, wallGrad[i]) - (wallFlux.empty() ? Real(0) : wallFlux[i]);
   });

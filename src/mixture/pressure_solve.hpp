@@ -43,22 +43,28 @@ struct InverseDensity {
   }
 };
 
-// A_i of the header. `volume` is V_j = V0 rho_m,j / rho_j read as rho_m and rho; `wallGrad` is
-// G_i.
+// The solves' points: x_i and V_i = V0 rho_m,i / rho_i of every particle, four Reals together
+// (kSolvePointReals), written once per part after the density (writeSolvePoints). Neither
+// changes during the solves, and the pair loops read a neighbour's four with one 16-byte load
+// (gatherRecords) where they read them one by one from four fields before: transport.json's
+// whole run under DFSPH took 0.91 of the time, its first 0.2 s 0.87 (docs/performance.md).
+inline constexpr Index kSolvePointReals = 4;
+void writeSolvePoints(const ExecutionPolicy& policy, Real V0, ConstVec3ArrayView x, std::span<const Real> rho,
+                      std::span<const Real> rhoM, std::span<Real> points);
+
+// A_i of the header, with G_i `wallGrad`.
 void computeSolveDiagonal(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, Real V0,
-                          const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Real> rho,
-                          std::span<const Real> rhoM, std::span<const Real> b, std::span<const Vec3> wallGrad,
-                          std::span<Real> diagonal);
+                          const NeighborList& neighbors, std::span<const Real> points, std::span<const Real> b,
+                          std::span<const Vec3> wallGrad, std::span<Real> diagonal);
 
 // The fluid's share of f_i(p) (Eq. 13 without the walls).
-void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, Real V0,
-                          const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Real> rho,
-                          std::span<const Real> rhoM, std::span<const Real> p, std::span<Vec3> f);
+void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const NeighborList& neighbors,
+                          std::span<const Real> points, std::span<const Real> p, std::span<Vec3> f);
 
 // div_i of the velocities v, fluid and walls: the walls' share is v_i . G_i - c_i with
 // c_i = sum_b V_b v_b . grad W_ib (BoundaryModel::velocityGradients; empty where no wall moves).
 void computeVelocityDivergence(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, Real V0,
-                               const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Vec3> v,
+                               const NeighborList& neighbors, std::span<const Real> points, std::span<const Vec3> v,
                                std::span<const Vec3> wallGrad, std::span<const Real> wallFlux, std::span<Real> div);
 
 }  // namespace mixsph

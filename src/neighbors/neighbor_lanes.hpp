@@ -12,13 +12,14 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <span>
 #include <type_traits>
 
 #include "core/parallel.hpp"
 #include "core/vec3.hpp"
 #include "neighbors/neighbor_list.hpp"
 
-#if defined(__AVX2__)
+#if defined(__AVX__)
 #include <immintrin.h>
 #endif
 
@@ -182,6 +183,73 @@ void forEachParticleBySegment(const ExecutionPolicy& policy, const NeighborList&
   forEachSegment(policy, seg, [&](Index s) {
     for (Index i = seg[s]; i < seg[s + 1]; ++i) fn(i);
   });
+}
+
+#if defined(__AVX__)
+namespace detail {
+// The four floats that load(t) gives for each lane t, transposed into a, b, c and d (d may be
+// null: the fourth is then not kept).
+template <class Load>
+inline void transposeLanes(Load&& load, float* a, float* b, float* c, float* d) {
+  auto pair = [&](int t) { return _mm256_insertf128_ps(_mm256_castps128_ps256(load(t)), load(t + 4), 1); };
+  const __m256 r0 = pair(0), r1 = pair(1), r2 = pair(2), r3 = pair(3);
+  const __m256 lo01 = _mm256_unpacklo_ps(r0, r1), hi01 = _mm256_unpackhi_ps(r0, r1);
+  const __m256 lo23 = _mm256_unpacklo_ps(r2, r3), hi23 = _mm256_unpackhi_ps(r2, r3);
+  _mm256_storeu_ps(a, _mm256_shuffle_ps(lo01, lo23, 0x44));
+  _mm256_storeu_ps(b, _mm256_shuffle_ps(lo01, lo23, 0xEE));
+  _mm256_storeu_ps(c, _mm256_shuffle_ps(hi01, hi23, 0x44));
+  if (d) _mm256_storeu_ps(d, _mm256_shuffle_ps(hi01, hi23, 0xEE));
+}
+}  // namespace detail
+#endif
+
+// Records of four Reals per particle (x, y, z and a fourth value, as the pressure solves' points),
+// read for the kLanes lanes of a group: a[t], b[t], c[t], d[t] are record js[t]'s. With AVX and
+// float, one 16-byte load per lane and a transpose: GCC builds the vectors of a lane loop from a
+// scalar load and an insert per value and lane, and this CPU's gathers are slower still (the
+// solves' pair loops took 1.44 times as long with them).
+template <class R>
+inline void gatherRecords(const R* records, const Index* js, R (&a)[kLanes], R (&b)[kLanes], R (&c)[kLanes],
+                          R (&d)[kLanes]) {
+#if defined(__AVX__)
+  if constexpr (std::is_same_v<R, float>) {
+    static_assert(kLanes == 8);
+    auto load = [&](int t) { return _mm_loadu_ps(records + 4 * std::size_t(js[t])); };
+    detail::transposeLanes(load, a, b, c, d);
+    return;
+  }
+#endif
+  for (int t = 0; t < kLanes; ++t) {
+    const R* r = records + 4 * std::size_t(js[t]);
+    a[t] = r[0];
+    b[t] = r[1];
+    c[t] = r[2];
+    d[t] = r[3];
+  }
+}
+
+// The same for a span of Vec3 (three Reals per particle): a[t], b[t], c[t] are v[js[t]]. A
+// 16-byte load reads one Real past its vector, so the last one is read by itself.
+template <class R>
+inline void gatherVec3(std::span<const Vec3> v, const Index* js, R (&a)[kLanes], R (&b)[kLanes], R (&c)[kLanes]) {
+#if defined(__AVX__)
+  if constexpr (std::is_same_v<R, float> && sizeof(Vec3) == 3 * sizeof(float)) {
+    static_assert(kLanes == 8);
+    const R* base = &v.data()->x;
+    const std::size_t last = v.size() - 1;
+    auto load = [&](int t) {
+      const std::size_t j = js[t];
+      return j < last ? _mm_loadu_ps(base + 3 * j) : _mm_setr_ps(v[j].x, v[j].y, v[j].z, 0.0f);
+    };
+    detail::transposeLanes(load, a, b, c, nullptr);
+    return;
+  }
+#endif
+  for (int t = 0; t < kLanes; ++t) {
+    a[t] = v[js[t]].x;
+    b[t] = v[js[t]].y;
+    c[t] = v[js[t]].z;
+  }
 }
 
 inline Real laneSum(const Real (&v)[kLanes]) {
