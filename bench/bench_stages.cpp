@@ -14,6 +14,7 @@
 #include "mixture/density_pressure.hpp"
 #include "mixture/mixture_solver.hpp"
 #include "mixture/pair_forces.hpp"
+#include "mixture/pressure_solve.hpp"
 #include "neighbors/cell_sort.hpp"
 #include "transport/lambda_correction.hpp"
 #include "transport/outflow_limiter.hpp"
@@ -122,6 +123,36 @@ void BM_PairForces(benchmark::State& state) {
   report(state, s.particleCount());
 }
 
+// The two pair loops that DFSPH's solves evaluate once each per iteration, on the block's
+// pressures and velocities: the pressure force and the divergence of the predicted velocities.
+std::vector<Real> solvePoints(const MixtureSolver& s) {
+  const FieldStore& st = s.store();
+  const FluidFields& f = s.fields();
+  std::vector<Real> points(std::size_t(s.particleCount()) * kSolvePointReals);
+  writeSolvePoints(s.policy(), Real(s.params().restVolume()), st.get(f.x), st.get(f.rho), st.get(f.rhoM), points);
+  return points;
+}
+
+void BM_SolvePressureForce(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  const std::vector<Real> points = solvePoints(s);
+  std::vector<Vec3> force(s.particleCount());
+  for (auto _ : state)
+    computePressureForce(s.policy(), s.kernel(), s.neighbors(), points, s.store().get(s.fields().p), force);
+  report(state, s.particleCount());
+}
+
+void BM_SolveDivergence(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  const std::vector<Real> points = solvePoints(s);
+  const std::vector<Vec3> wallGrad(s.particleCount());
+  std::vector<Real> div(s.particleCount());
+  for (auto _ : state)
+    computeVelocityDivergence(s.policy(), s.kernel(), Real(s.params().restVolume()), s.neighbors(), points,
+                              s.store().get(s.fields().u), wallGrad, {}, div);
+  report(state, s.particleCount());
+}
+
 void BM_TransportNone(benchmark::State& state) {
   MixtureSolver& s = block(Index(state.range(0)));
   const TransportInputs in = s.transportInputs();
@@ -203,6 +234,8 @@ BENCHMARK(BM_CellSort)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseR
 BENCHMARK(BM_NeighborList)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Density)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PairForces)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SolvePressureForce)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SolveDivergence)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TransportNone)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TransportLambda<true>)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TransportLambda<false>)->Arg(k65K)->Arg(k1M)->Unit(benchmark::kMillisecond)->UseRealTime();
