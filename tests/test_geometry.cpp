@@ -420,6 +420,11 @@ TEST(PackedNormal, KeepsEveryDirectionWithinATenthOfAMilliradian) {
     EXPECT_NEAR(norm(Vec3d(back)), 1.0, 1e-6);
     worst = std::max(worst, error(back, n));
     EXPECT_LT(error(unpackNormal(packNormal(-n)), -back), 1e-6);
+    // The direction the force loop reads: the normal times a length between 1 / sqrt(3) and 1.
+    const Vec3 m = unpackDirection(packNormal(n));
+    EXPECT_LT(error(m / norm(m), back), 1e-6);
+    EXPECT_GE(norm(m), Real(0.577));
+    EXPECT_LE(norm(m), Real(1.000001));
   }
   EXPECT_LT(worst, 1e-4);
   EXPECT_GT(worst, 1e-6);  // quantised indeed: 16 bits per coordinate, not the float itself

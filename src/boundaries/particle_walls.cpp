@@ -170,10 +170,12 @@ void ParticleWalls::addForcesWith(const WallSampleView& walls, const NeighborLis
         // "per unit volume": free slip (eta, normal relative velocity) and friction (eta_w).
         Vec3 u_ib = ui;
         if constexpr (Moving) u_ib -= vb[b];
-        const Vec3 n = unpackNormal(nb[b]);
-        Real damping = eta * std::min(dot(u_ib, n) * dot(n, x_ib), Real(0));  // normal approach
-        if constexpr (Friction) damping += etaW * std::min(dot(u_ib, x_ib), Real(0));
-        s += rhoMi * Vb[b] * damping / (r2 + in.epsH2);
+        // The normal n = m / |m|, the free-slip term divided by |m|^2 with the rest.
+        const Vec3 m = unpackDirection(nb[b]);
+        const Real mm = squaredNorm(m);
+        Real damping = eta * std::min(dot(u_ib, m) * dot(m, x_ib), Real(0));  // normal approach
+        if constexpr (Friction) damping += etaW * std::min(dot(u_ib, x_ib), Real(0)) * mm;
+        s += rhoMi * Vb[b] * damping / ((r2 + in.epsH2) * mm);
       }
       s *= w * g;
       fx[t] += s * x_ib.x;

@@ -15,8 +15,12 @@
 
 namespace mixsph {
 
+// The two coordinates u (the low 16 bits) and v, as one 32-bit word: the force loop reads it
+// with one load per lane and splits it with shifts, which vectorise (read as two 16-bit values
+// their loads and conversions left that loop scalar: WCSPH's forces took 5.2 to 5.3 ms a step in
+// transport.json's splash against 4.4 with 12-byte normals; now 4.47 to 4.48).
 struct PackedNormal {
-  std::int16_t u = 0, v = 0;
+  std::uint32_t bits = 0;
 };
 
 inline PackedNormal packNormal(const Vec3& n) {
@@ -29,19 +33,28 @@ inline PackedNormal packNormal(const Vec3& n) {
     x = fx;
     y = fy;
   }
-  return {std::int16_t(std::lround(x * kScale)), std::int16_t(std::lround(y * kScale))};
+  const auto u = std::uint16_t(std::int16_t(std::lround(x * kScale)));
+  const auto v = std::uint16_t(std::int16_t(std::lround(y * kScale)));
+  return {std::uint32_t(u) | std::uint32_t(v) << 16};
 }
 
-// Without a branch, for the walls' force loop.
-inline Vec3 unpackNormal(PackedNormal p) {
+// The direction on the octahedron, |m| n with |m| between 1 / sqrt(3) and 1, without a branch:
+// for a loop that divides by |m|^2 where it divides anyway (the walls' free-slip force, which
+// is quadratic in the normal).
+inline Vec3 unpackDirection(PackedNormal p) {
   constexpr Real kInv = Real(1) / Real(32767);
-  Real x = Real(p.u) * kInv, y = Real(p.v) * kInv;
+  const std::int32_t u = std::int32_t(p.bits << 16) >> 16, v = std::int32_t(p.bits) >> 16;
+  Real x = Real(u) * kInv, y = Real(v) * kInv;
   const Real z = Real(1) - std::abs(x) - std::abs(y);
   const Real fold = std::max(-z, Real(0));
   x -= std::copysign(fold, x);
   y -= std::copysign(fold, y);
-  const Real inv = Real(1) / std::sqrt(x * x + y * y + z * z);
-  return {x * inv, y * inv, z * inv};
+  return {x, y, z};
+}
+
+inline Vec3 unpackNormal(PackedNormal p) {
+  const Vec3 m = unpackDirection(p);
+  return m * (Real(1) / std::sqrt(squaredNorm(m)));
 }
 
 }  // namespace mixsph
