@@ -55,9 +55,9 @@ class BoundaryModel {
     // Whether p pushes at all: false for a force without pressure (DFSPH's viscous force), where
     // p is not read (it may be empty) and p_b is zero.
     bool pressure = true;
-    // The fluid's positions again, four Reals per particle with x_i first (the pressure solves'
-    // points, mixture/pressure_solve.hpp), for the extrapolation's pass over the fluid
-    // neighbours; empty: it reads x.
+    // The fluid's positions again, as records with x_i first (the pressure solves' points,
+    // mixture/pressure_solve.hpp; forEachNeighborRecord), for the extrapolation's pass over the
+    // fluid neighbours; empty: it reads x.
     std::span<const Real> fluidPoints{};
   };
   virtual void addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,

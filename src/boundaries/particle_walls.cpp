@@ -138,12 +138,9 @@ void ParticleWalls::addForcesWith(const WallSampleView& walls, const NeighborLis
         sz[t] += Wij * dz;
       };
       if (!in.fluidPoints.empty()) {
-        forEachNeighborGroup(*in.fluidNeighbors, i, [&](const Index* js, int m, Index) {
-          alignas(32) Real xj[kLanes], yj[kLanes], zj[kLanes], rest[kLanes];
-          gatherRecords(in.fluidPoints.data(), js, xj, yj, zj, rest);
-          for (int t = 0; t < kLanes; ++t)
-            add(t, js[t], xj[t] - xi.x, yj[t] - xi.y, zj[t] - xi.z, t < m ? Real(1) : Real(0));
-        });
+        forEachNeighborRecord(
+            *in.fluidNeighbors, in.fluidPoints, i, xi, [](const Index*) {},
+            [&](int t, Index j, const Vec3& x_ij, Real, Real w) { add(t, j, -x_ij.x, -x_ij.y, -x_ij.z, w); });
       } else {
         forEachNeighborLane(*in.fluidNeighbors, i, [&](int t, Index j, Real w) {
           add(t, j, in.x.x[j] - xi.x, in.x.y[j] - xi.y, in.x.z[j] - xi.z, w);

@@ -178,9 +178,9 @@ struct MixtureSolver::SolveContext {
               0,
               Real(s.params_.epsilon) * s.kernel_.supportRadius() * s.kernel_.supportRadius(),
               gravity,
-              !impulse,
-              true,
-              points} {}
+              /*wallAcceleration=*/!impulse,
+              /*pressure=*/true,
+              /*fluidPoints=*/points} {}
 
   void force() const {
     computePressureForce(solver.policy_, solver.kernel_, solver.neighbors_, points, walls.p, f);

@@ -16,17 +16,13 @@ inline SolvePoint solvePoint(std::span<const Real> points, Index i) {
   return {{r[0], r[1], r[2]}, r[3]};
 }
 
-// fn(t, x_ij, V_j, w) for every lane of every group of i's neighbours, their points read a group
-// at a time.
+// fn(t, j, x_ij, V_j, w) for every lane of every group of i's neighbours, their points read a
+// group at a time.
 template <class Fn>
 inline void forEachNeighborPoint(const NeighborList& neighbors, std::span<const Real> points, Index i, const Vec3& xi,
                                  Fn&& fn) {
-  forEachNeighborGroup(neighbors, i, [&](const Index* js, int m, Index) {
-    alignas(32) Real xj[kLanes], yj[kLanes], zj[kLanes], Vj[kLanes];
-    gatherRecords(points.data(), js, xj, yj, zj, Vj);
-    for (int t = 0; t < kLanes; ++t)
-      fn(t, js[t], Vec3(xi.x - xj[t], xi.y - yj[t], xi.z - zj[t]), Vj[t], t < m ? Real(1) : Real(0));
-  });
+  forEachNeighborRecord(
+      neighbors, points, i, xi, [](const Index*) {}, fn);
 }
 
 }  // namespace
@@ -95,17 +91,13 @@ void computeVelocityDivergence(const ExecutionPolicy& policy, const CubicSplineK
   forEachParticle(policy, Index(points.size() / kSolvePointReals), [&](Index i) {
     const Vec3 xi = solvePoint(points, i).x, vi = v[i];
     Real sum[kLanes] = {};
-    forEachNeighborGroup(neighbors, i, [&](const Index* js, int m, Index) {
-      alignas(32) Real xj[kLanes], yj[kLanes], zj[kLanes], Vj[kLanes], vx[kLanes], vy[kLanes], vz[kLanes];
-      gatherRecords(points.data(), js, xj, yj, zj, Vj);
-      gatherVec3(v, js, vx, vy, vz);
-      for (int t = 0; t < kLanes; ++t) {
-        const Real w = t < m ? Real(1) : Real(0);
-        const Vec3 x_ij(xi.x - xj[t], xi.y - yj[t], xi.z - zj[t]);
-        const Real g = kernel.gradFactor(std::sqrt(squaredNorm(x_ij)));
-        sum[t] += w * g * dot(vi - Vec3(vx[t], vy[t], vz[t]), x_ij);
-      }
-    });
+    alignas(32) Real vx[kLanes], vy[kLanes], vz[kLanes];  // the group's v_j
+    forEachNeighborRecord(
+        neighbors, points, i, xi, [&](const Index* js) { gatherVec3(v, js, vx, vy, vz); },
+        [&](int t, Index, const Vec3& x_ij, Real, Real w) {
+          const Real g = kernel.gradFactor(std::sqrt(squaredNorm(x_ij)));
+          sum[t] += w * g * dot(vi - Vec3(vx[t], vy[t], vz[t]), x_ij);
+        });
     div[i] = V0 * laneSum(sum) + dot(vi, wallGrad[i]) - (wallFlux.empty() ? Real(0) : wallFlux[i]);
   });
 }

@@ -25,6 +25,7 @@
 #include "core/parallel.hpp"
 #include "core/vec3_array.hpp"
 #include "kernels/cubic_spline.hpp"
+#include "neighbors/neighbor_lanes.hpp"
 #include "neighbors/neighbor_list.hpp"
 
 namespace mixsph {
@@ -48,7 +49,7 @@ struct InverseDensity {
 // changes during the solves, and the pair loops read a neighbour's four with one 16-byte load
 // (gatherRecords) where they read them one by one from four fields before: transport.json's
 // whole run under DFSPH took 0.91 of the time, its first 0.2 s 0.87 (docs/performance.md).
-inline constexpr Index kSolvePointReals = 4;
+inline constexpr Index kSolvePointReals = kRecordReals;
 void writeSolvePoints(const ExecutionPolicy& policy, Real V0, ConstVec3ArrayView x, std::span<const Real> rho,
                       std::span<const Real> rhoM, std::span<Real> points);
 

@@ -203,24 +203,26 @@ inline void transposeLanes(Load&& load, float* a, float* b, float* c, float* d) 
 }  // namespace detail
 #endif
 
-// Records of four Reals per particle (x, y, z and a fourth value, as the pressure solves' points),
-// read for the kLanes lanes of a group: a[t], b[t], c[t], d[t] are record js[t]'s. With AVX and
-// float, one 16-byte load per lane and a transpose: GCC builds the vectors of a lane loop from a
-// scalar load and an insert per value and lane, and this CPU's gathers are slower still (the
-// solves' pair loops took 1.44 times as long with them).
+// Records of kRecordReals Reals per particle (x, y, z and a fourth value, as the pressure solves'
+// points), read for the kLanes lanes of a group: a[t], b[t], c[t], d[t] are record js[t]'s. With
+// AVX and float, one 16-byte load per lane and a transpose: GCC builds the vectors of a lane loop
+// from a scalar load and an insert per value and lane, and this CPU's gathers are slower still
+// (with them in the solves' two pair loops, transport.json's first 0.2 s under DFSPH took 1.44
+// times as long).
+inline constexpr Index kRecordReals = 4;
 template <class R>
 inline void gatherRecords(const R* records, const Index* js, R (&a)[kLanes], R (&b)[kLanes], R (&c)[kLanes],
                           R (&d)[kLanes]) {
 #if defined(__AVX__)
   if constexpr (std::is_same_v<R, float>) {
     static_assert(kLanes == 8);
-    auto load = [&](int t) { return _mm_loadu_ps(records + 4 * std::size_t(js[t])); };
+    auto load = [&](int t) { return _mm_loadu_ps(records + kRecordReals * std::size_t(js[t])); };
     detail::transposeLanes(load, a, b, c, d);
     return;
   }
 #endif
   for (int t = 0; t < kLanes; ++t) {
-    const R* r = records + 4 * std::size_t(js[t]);
+    const R* r = records + kRecordReals * std::size_t(js[t]);
     a[t] = r[0];
     b[t] = r[1];
     c[t] = r[2];
@@ -250,6 +252,21 @@ inline void gatherVec3(std::span<const Vec3> v, const Index* js, R (&a)[kLanes],
     b[t] = v[js[t]].y;
     c[t] = v[js[t]].z;
   }
+}
+
+// fn(t, j, x_ij, d_j, w) for every lane of every group of i's neighbours, with x_ij = xi - x_j
+// and d_j the fourth value of j's record (records as gatherRecords reads them); group(js) is
+// called first for each group, for what else the lanes read of it.
+template <class Group, class Fn>
+inline void forEachNeighborRecord(const NeighborList& list, std::span<const Real> records, Index i, const Vec3& xi,
+                                  Group&& group, Fn&& fn) {
+  forEachNeighborGroup(list, i, [&](const Index* js, int m, Index) {
+    alignas(32) Real xj[kLanes], yj[kLanes], zj[kLanes], dj[kLanes];
+    gatherRecords(records.data(), js, xj, yj, zj, dj);
+    group(js);
+    for (int t = 0; t < kLanes; ++t)
+      fn(t, js[t], Vec3(xi.x - xj[t], xi.y - yj[t], xi.z - zj[t]), dj[t], t < m ? Real(1) : Real(0));
+  });
 }
 
 inline Real laneSum(const Real (&v)[kLanes]) {
