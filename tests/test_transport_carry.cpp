@@ -1,9 +1,13 @@
 // carry_momentum (momentum_carry.hpp): the transported volume brings its phase velocity, so one
 // transport step keeps every phase's momentum, and a receiver's velocity is the volume-weighted
-// mean of what it held and what came in.
+// mean of what it held and what came in. drop_blocked_drift (PhaseTransport::dropBlockedDrift):
+// a drift the correction holds back decays at a rate that does not depend on the step, a drift
+// it lets through stays.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <random>
 
@@ -63,12 +67,15 @@ struct Particles {
     return in;
   }
 
-  // One transport step (and the carry, if asked): returns alpha^{n+1}; uk() is then u_k^{n+1}.
-  std::vector<Real> transport(TransportCorrection correction, bool carry, Real dt, Real diffusion = 0) {
+  // One transport step (and the decay of blocked drift and the carry, if asked): returns
+  // alpha^{n+1}; uk() is then u_k^{n+1}.
+  std::vector<Real> transport(TransportCorrection correction, bool carry, Real dt, Real diffusion = 0,
+                              bool dropBlocked = false) {
     PhaseTransport t(TransportParams{correction, 2, false, carry});
     const TransportInputs in = inputs(dt, diffusion);
     std::vector<Real> next(in.alpha.size());
     t.transport({}, in, next);
+    if (dropBlocked) t.dropBlockedDrift({}, in, Real(solver->params().spacing), uk(), u());
     if (carry) t.carryMomentum({}, in, uk(), u(), Real(solver->params().phaseThreshold));
     return next;
   }
@@ -253,4 +260,105 @@ TEST(CarryMomentum, TheSolverKeepsTheMomentumOfAFreeMixtureOnlyWithTheCarry) {
   RecordProperty("change_carry_on", sci(change[1]));
   EXPECT_LT(change[1], 1e-5) << "carry on";
   EXPECT_GT(change[0], 10 * change[1]) << "carry off";
+}
+
+namespace {
+
+// A 6 x 6 x 6 lattice at s = 0.01 m, every particle at rest but those of layer y = 3 (of 0..5),
+// whose phases slip at 1 m/s, phase 0 up and phase 1 down (u = 0): the layer a mixture of
+// `mixed` (alpha_0), the layers below of `below`, those above of `above`.
+Particles slippingLayer(double mixed, double below, double above) {
+  Particles p(lattice(6, 0.01, 0.0, 1), 2);
+  const auto alpha = p.alpha();
+  const auto uk = p.uk();
+  for (Index i = 0; i < p.size(); ++i) {
+    const long layer = std::lround(p.x()[i].y / 0.01);
+    const double a = layer < 3 ? below : layer > 3 ? above : mixed;
+    alpha[2 * i] = Real(a), alpha[2 * i + 1] = Real(1 - a);
+    uk[2 * i] = layer == 3 ? Vec3(0, 1, 0) : Vec3{};
+    uk[2 * i + 1] = layer == 3 ? Vec3(0, -1, 0) : Vec3{};
+  }
+  p.deriveMixture();
+  return p;
+}
+
+bool inLayer(const Particles& p, Index i) {
+  return std::lround(p.x()[i].y / 0.01) == 3;
+}
+
+}  // namespace
+
+TEST(BlockedDrift, AMixedLayerBetweenPureOnesKeepsNoDriftItCannotMoveAt) {
+  // Between pure layers every pair of a mixed particle is scaled by a pure neighbour's lambda = 0
+  // (it would lose the phase it does not hold): the layer cannot move its phases, and with the
+  // decay its slip goes at once; the mixture velocity stays.
+  for (const TransportCorrection c : {TransportCorrection::Lambda, TransportCorrection::Limiter}) {
+    for (const bool drop : {false, true}) {
+      Particles p = slippingLayer(0.5, 0.0, 1.0);
+      const std::vector<Real> a0(p.alpha().begin(), p.alpha().end());
+      const std::vector<Vec3> v0(p.uk().begin(), p.uk().end()), u0(p.u().begin(), p.u().end());
+      const std::vector<Real> a1 = p.transport(c, false, Real(1e-3), 0, drop);
+      double slip = 0, moved = 0, mixture = 0;
+      for (Index i = 0; i < p.size(); ++i) {
+        Vec3 u{};
+        for (Index k = 0; k < 2; ++k) {
+          slip = std::max(slip, double(norm(p.uk()[2 * i + k] - p.u()[i])));
+          moved = std::max(moved, std::abs(double(a1[2 * i + k]) - a0[2 * i + k]));
+          u += p.uk()[2 * i + k] * a0[2 * i + k];
+        }
+        mixture = std::max(mixture, double(norm(u - u0[i])));
+      }
+      const std::string label =
+          std::string(c == TransportCorrection::Lambda ? "lambda" : "limiter") + (drop ? ", drop" : ", keep");
+      EXPECT_LT(moved, 1e-6) << label;  // the correction held every flux back
+      if (drop) {
+        EXPECT_LT(slip, 1e-6) << label;
+        EXPECT_LT(mixture, 1e-6) << label;
+      } else {
+        EXPECT_TRUE(std::equal(v0.begin(), v0.end(), p.uk().begin())) << label;
+        EXPECT_NEAR(slip, 1.0, 1e-6) << label;
+      }
+    }
+  }
+}
+
+TEST(BlockedDrift, ADriftTheCorrectionLetsThroughStaysToTheBit) {
+  // The same layer within a mixture of the same fractions above and below: it exchanges its
+  // phases with its neighbours, no fraction goes negative, no pair is scaled.
+  for (const TransportCorrection c : {TransportCorrection::Lambda, TransportCorrection::Limiter}) {
+    Particles p = slippingLayer(0.5, 0.5, 0.5);
+    const std::vector<Real> a0(p.alpha().begin(), p.alpha().end());
+    const std::vector<Vec3> v0(p.uk().begin(), p.uk().end());
+    const std::vector<Real> a1 = p.transport(c, false, Real(1e-3), 0, true);
+    double moved = 0;
+    for (std::size_t i = 0; i < a1.size(); ++i) moved = std::max(moved, std::abs(double(a1[i]) - a0[i]));
+    EXPECT_GT(moved, 1e-3);  // phases moved
+    EXPECT_TRUE(std::equal(v0.begin(), v0.end(), p.uk().begin()));
+  }
+}
+
+TEST(BlockedDrift, AHalfBlockedLayerLosesItsSlipAtARateThatDoesNotDependOnTheStep) {
+  // Pure phase 0 above, the same mixture below: the pairs above are held back, those below not.
+  // The slip that stays after a step of 4 dt is that of four steps of dt (the same share held
+  // back), strictly between 0 and 1, the same for both phases.
+  double keep[2] = {0, 0};
+  const Real dts[2] = {Real(1e-3), Real(4e-3)};
+  for (int d = 0; d < 2; ++d) {
+    Particles p = slippingLayer(0.5, 0.5, 1.0);
+    p.transport(TransportCorrection::Limiter, false, dts[d], 0, true);
+    double lowest = 1, highest = 0;
+    for (Index i = 0; i < p.size(); ++i) {
+      if (!inLayer(p, i)) continue;
+      const double up = p.uk()[2 * i].y - p.u()[i].y, down = p.uk()[2 * i + 1].y - p.u()[i].y;
+      EXPECT_NEAR(up, -down, 1e-6);
+      lowest = std::min(lowest, up);
+      highest = std::max(highest, up);
+    }
+    keep[d] = lowest;
+    RecordProperty(d == 0 ? "slip_kept_dt" : "slip_kept_4dt", sci(lowest));
+    EXPECT_GT(lowest, 0.0);
+    EXPECT_LT(highest, 1.0);
+  }
+  EXPECT_LT(keep[0], 0.999);
+  EXPECT_NEAR(keep[1], std::pow(keep[0], 4.0), 1e-4);
 }

@@ -3,6 +3,9 @@
 // correction lose volume; runs with the limiter and with carry_momentum are the same on one
 // thread and two, bit for bit.
 //
+// drop_blocked_drift in transport_small.json: the settled tank throws no drops, the separation
+// under WCSPH and DFSPH is the same with it, and it gives the same bits on one thread and two.
+//
 // Built twice: reduced here (labels physics), and at full length (20,000 steps, minutes; label
 // slow) with MIXSPH_FULL_LENGTH.
 
@@ -106,5 +109,68 @@ TEST(ThreePhaseDamBreak, LimiterAndCarriedMomentumGiveTheSameBitsOnOneAndTwoThre
     }
     EXPECT_TRUE(frames[0] == frames[1]) << "carry_momentum " << carry;
   }
+}
+
+// transport_small.json (11K particles, k_d = 0.01, lambda). From 1.6 s on the tank sloshes in a
+// layer 4 cm deep. Without the decay, particles mixed at the interface of the separated
+// layers, at rest, hold phase velocities that buoyancy raises step after step against the weak
+// drag while the correction holds their fluxes back; when one loses its heavy phase it leaves
+// at its light phase's velocity. Measured (DFSPH, whole): the fastest particle of those frames
+// 3.0 m/s without, 1.1 with; 2,373 parts against 1,765.
+Scene smallTransport(bool dfsph, bool drop, const std::string& end = "2.5") {
+  std::vector<std::string> set{"output.formats=[]", "time.end=" + end};
+  if (dfsph) set.insert(set.end(), {"model.pressure=dfsph", "time.cfl=null", "time.step=0.002"});
+  Scene scene = test::sceneFile("scenes/transport_small.json", set);
+  scene.solver.transport.dropBlockedDrift = drop;
+  return scene;
+}
+
+TEST(BlockedDrift, TheSettledTankOfTransportSmallThrowsNoDrops) {
+  double fastest[2] = {0, 0}, parts[2] = {0, 0}, volume[2] = {0, 0};
+  for (const bool drop : {false, true}) {
+    Simulation sim(smallTransport(true, drop), "transport_small");
+    const RunResult r = sim.run({}, nullptr, nullptr, [&](const FrameRecord& f) {
+      if (f.time >= 1.6) fastest[drop] = std::max(fastest[drop], f.maxSpeed);
+      parts[drop] += f.parts;
+    });
+    ASSERT_TRUE(r.completed) << r.failure;
+    volume[drop] = *std::max_element(r.maxVolumeError.begin(), r.maxVolumeError.end());
+  }
+  ::testing::Test::RecordProperty("fastest_after_1_6_s_keep", sci(fastest[0]));
+  ::testing::Test::RecordProperty("fastest_after_1_6_s_drop", sci(fastest[1]));
+  EXPECT_GT(fastest[0], 2.0);  // the drops thrown without it
+  EXPECT_LT(fastest[1], 1.5);
+  EXPECT_LT(parts[1], 0.85 * parts[0]);  // the drops set the parts' length
+  EXPECT_LT(volume[1], 1e-6);
+}
+
+TEST(BlockedDrift, SeparatesAlikeUnderWcsphAndDfsph) {
+  // The decay's rate does not depend on the step: at 0.4 s, after the collapse, WCSPH (steps of
+  // 0.14 ms) and DFSPH (parts of 0.4 to 2 ms) leave as many particles mixed (alpha_0 between 5 %
+  // and 95 %). Measured: 632 and 628 (371 and 378 without the decay). Scaled by the share let
+  // through once a step instead, transport.json kept 17,991 particles mixed with WCSPH against
+  // 5,647 with DFSPH.
+  Index mixed[2] = {0, 0};
+  for (const bool dfsph : {false, true}) {
+    Simulation sim(smallTransport(dfsph, true, "0.4"), "transport_small");
+    ASSERT_TRUE(sim.run({}).completed);
+    const MixtureSolver& s = sim.solver();
+    const auto alpha = s.store().get(s.fields().alpha);
+    for (Index i = 0; i < s.particleCount(); ++i) mixed[dfsph] += alpha[2 * i] > 0.05 && alpha[2 * i] < 0.95;
+  }
+  ::testing::Test::RecordProperty("mixed_wcsph", int(mixed[0]));
+  ::testing::Test::RecordProperty("mixed_dfsph", int(mixed[1]));
+  EXPECT_GT(mixed[0], 100u);
+  EXPECT_NEAR(double(mixed[1]), double(mixed[0]), 0.15 * double(mixed[0]));
+}
+
+TEST(BlockedDrift, GivesTheSameBitsOnOneAndTwoThreads) {
+  std::string frames[2];
+  for (int t = 0; t < 2; ++t) {
+    Simulation sim(smallTransport(true, true), "transport_small", ExecutionPolicy{t + 1});
+    for (int n = 0; n < 150; ++n) sim.solver().step();
+    frames[t] = encodePly(sim.solver());
+  }
+  EXPECT_TRUE(frames[0] == frames[1]);
 }
 #endif

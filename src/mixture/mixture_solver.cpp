@@ -434,6 +434,9 @@ void MixtureSolver::transportPhases() {
   const FieldStore& s = store_;
   const TransportInputs in = transportInputs();
   transportReport_ = transport_.transport(policy_, in, store_.get(fields_.alphaNext));
+  // drop_blocked_drift: before the carry, which then carries the velocities the phases kept.
+  if (params_.transport.dropBlockedDrift)
+    transport_.dropBlockedDrift(policy_, in, Real(params_.spacing), store_.get(fields_.uk), s.get(fields_.u));
   // carry_momentum: the volume that moved brings its phase velocity (the u_k . grad u_k term the
   // paper drops), from the same fluxes; it reads alpha^n, so before the swap.
   if (params_.transport.carryMomentum)

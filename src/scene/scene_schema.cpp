@@ -114,7 +114,17 @@ Object<Scene> buildSceneSchema() {
                        "(the u_k . grad u_k term the paper drops, in donor-cell form), so the transport keeps every "
                        "phase's momentum (exactly with `limiter`). Off by default (the paper's model): the extra pass over "
                        "the pairs costs about twice the transport's own time (unmixing.json: 14.3 against 4.9 ms "
-                       "per step)."});
+                       "per step)."})
+      .boolean("drop_blocked_drift", &TransportParams::dropBlockedDrift,
+               {.doc = "With `lambda` or `limiter`: the drift velocities u_k - u that the correction holds back "
+                       "decay in the time a phase takes to cross a particle: each step, u_k - u is scaled by "
+                       "mu^c, mu the share of the particle's phase exchange (sum over pairs and phases of "
+                       "|T_k,ij|) that the correction let through and c its fastest drift times dt over the "
+                       "spacing; the mixture velocity stays. Without it a phase held back at an interface "
+                       "between pure layers keeps gaining velocity against a weak drag and, once its particle "
+                       "loses the other phase, throws it off (transport.json: drops from the settled tank at 2.7 "
+                       "m/s with WCSPH, 6.2 with DFSPH). Off by default (the paper's model); costs a pass over "
+                       "the pairs."});
 
   Object<IncompressibleParams> incompressible("the incompressible solves of `pressure: dfsph`");
   incompressible

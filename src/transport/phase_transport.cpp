@@ -1,6 +1,7 @@
 #include "transport/phase_transport.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "transport/lambda_correction.hpp"
@@ -66,6 +67,49 @@ void PhaseTransport::carryMomentum(const ExecutionPolicy& policy, const Transpor
   const Index K = in.phases;
   forEachParticle(policy, in.x.size(),
                   [&](Index i) { std::copy_n(&ukNext_[std::size_t(i) * K], K, &uk[std::size_t(i) * K]); });
+}
+
+void PhaseTransport::dropBlockedDrift(const ExecutionPolicy& policy, const TransportInputs& in, Real spacing,
+                                      std::span<Vec3> uk, std::span<const Vec3> u) const {
+  const std::span<const Real> lambda = scheme_->fluxScale();
+  if (lambda.empty()) return;
+  const CubicSplineKernel kernel = *in.kernel;
+  const Real* l = lambda.data();
+  const Real perSpacing = in.dt / spacing;
+  dispatchPhaseCount(in.phases, [&](auto KC) {
+    constexpr Index kc = decltype(KC)::value;
+    const Index K = phaseCount<kc>(in.phases), D = K - 1;
+    const FluxTerms terms{K, D, in.V0, in.alpha.data(), in.drift.data()};
+    const Real twoCdV0 = Real(2) * in.diffusion * in.V0, epsH2 = in.epsH2;
+    // Reads the drifts (in.drift), writes only particle i's u_k: the same for any thread count.
+    forEachParticle(policy, in.x.size(), [&](Index i) {
+      const Vec3 xi = in.x[i];
+      const Real li = l[i];
+      Real all[kLanes] = {}, passed[kLanes] = {};
+      forEachNeighborLane(*in.neighbors, i, [&](int t, Index j, Real w) {
+        const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
+        // F_ij over all K phases: the last one's flux is minus the others' sum.
+        Real magnitude = 0, rest = 0;
+        forEachPhase<kc ? kc - 1 : 0>(D, [&](Index k) {
+          const Real T = pairFlux(terms, geo, i, j, k);
+          magnitude += std::abs(T);
+          rest -= T;
+        });
+        const Real F = w * (magnitude + std::abs(rest));
+        all[t] += F;
+        passed[t] += F * std::min(li, l[j]);
+      });
+      const Real total = laneSum(all);
+      if (!(total > Real(0))) return;
+      const Real mu = std::min(Real(1), laneSum(passed) / total);
+      if (mu == Real(1)) return;
+      Vec3* v = &uk[std::size_t(i) * K];
+      Real fastest = 0;
+      for (Index k = 0; k < K; ++k) fastest = std::max(fastest, norm(v[k] - u[i]));
+      const Real keep = std::pow(mu, fastest * perSpacing);
+      for (Index k = 0; k < K; ++k) v[k] = u[i] + (v[k] - u[i]) * keep;
+    });
+  });
 }
 
 void PhaseTransport::clampAndNormalize(const ExecutionPolicy& policy, Index phases, std::span<Real> alpha,

@@ -66,6 +66,22 @@ class PhaseTransport {
   // fraction ends below `threshold`.
   void carryMomentum(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Vec3> uk,
                      std::span<const Vec3> u, Real threshold);
+  // drop_blocked_drift, after transport() with the same inputs (dt and the spacing s): where the
+  // correction scaled a particle's pairs, the drift it held back decays. With mu_i the share of
+  // the particle's exchange that the correction let through,
+  //   mu_i = sum_j lambda_ij F_ij / sum_j F_ij,   F_ij = sum_k |T_k,ij|,
+  // and c_i = dt max_k |u_k,i - u_i| / s its phases' drift in spacings this step,
+  //   u_k,i <- u_i + mu_i^c_i (u_k,i - u_i):
+  // the share held back goes in the time a phase takes to cross a particle, whatever the step
+  // (over a time T the factors multiply to mu^(distance / s)), and the mixture velocity
+  // u_i = sum_k alpha^n_k,i u_k,i stays. At an interface between pure layers every pair of a
+  // mixed particle is scaled by a pure neighbour's lambda = 0 (it would lose the phase it does
+  // not hold): the particle cannot move its phases, and kept, buoyancy against a weak drag raises
+  // their velocities step after step (transport.json: 10 to 13 m/s at 2.5 s, in particles at
+  // rest); when such a particle loses its other phase its mixture velocity jumps to them, and a
+  // drop leaves a settled tank. Nothing for the corrections that scale no pair (none, old).
+  void dropBlockedDrift(const ExecutionPolicy& policy, const TransportInputs& in, Real spacing, std::span<Vec3> uk,
+                        std::span<const Vec3> u) const;
   std::size_t allocatedBytes() const {
     return scheme_->allocatedBytes() + partials_.capacity() * sizeof(Partial) + ukNext_.capacity() * sizeof(Vec3);
   }

@@ -27,6 +27,9 @@ struct TransportParams {
   // the u_k . grad u_k term the paper drops, in donor-cell form. Off by default, the paper's
   // model: on, it costs twice the transport's time (docs/validation.md, correction).
   bool carryMomentum = false;
+  // Drift the correction holds back decays (PhaseTransport::dropBlockedDrift). Off by default
+  // (the paper's model).
+  bool dropBlockedDrift = false;
 };
 
 }  // namespace mixsph
