@@ -116,7 +116,7 @@ TEST(ThreePhaseDamBreak, LimiterAndCarriedMomentumGiveTheSameBitsOnOneAndTwoThre
 // layers, at rest, hold phase velocities that buoyancy raises step after step against the weak
 // drag while the correction holds their fluxes back; when one loses its heavy phase it leaves
 // at its light phase's velocity. Measured (DFSPH, whole): the fastest particle of those frames
-// 3.0 m/s without, 1.1 with; 2,373 parts against 1,765.
+// 3.0 m/s without, 1.1 with; 2,353 parts against 1,755.
 Scene smallTransport(bool dfsph, bool drop, const std::string& end = "2.5") {
   std::vector<std::string> set{"output.formats=[]", "time.end=" + end};
   if (dfsph) set.insert(set.end(), {"model.pressure=dfsph", "time.cfl=null", "time.step=0.002"});
@@ -146,8 +146,8 @@ TEST(BlockedDrift, TheSettledTankOfTransportSmallThrowsNoDrops) {
 
 TEST(BlockedDrift, SeparatesAlikeUnderWcsphAndDfsph) {
   // The decay's rate does not depend on the step: at 0.4 s, after the collapse, WCSPH (steps of
-  // 0.14 ms) and DFSPH (parts of 0.4 to 2 ms) leave as many particles mixed (alpha_0 between 5 %
-  // and 95 %). Measured: 632 and 628 (371 and 378 without the decay). Scaled by the share let
+  // 0.18 ms) and DFSPH (parts of at most 2 ms) leave as many particles mixed (alpha_0 between 5 %
+  // and 95 %). Measured: 633 and 628 (371 and 378 without the decay). Scaled by the share let
   // through once a step instead, transport.json kept 17,991 particles mixed with WCSPH against
   // 5,647 with DFSPH.
   Index mixed[2] = {0, 0};

@@ -70,19 +70,25 @@ void PhaseTransport::carryMomentum(const ExecutionPolicy& policy, const Transpor
 }
 
 void PhaseTransport::dropBlockedDrift(const ExecutionPolicy& policy, const TransportInputs& in, Real spacing,
-                                      std::span<Vec3> uk, std::span<const Vec3> u) const {
+                                      std::span<Vec3> uk, std::span<const Vec3> u) {
   const std::span<const Real> lambda = scheme_->fluxScale();
   if (lambda.empty()) return;
+  const Index n = in.x.size();
   const CubicSplineKernel kernel = *in.kernel;
   const Real* l = lambda.data();
   const Real perSpacing = in.dt / spacing;
+  // Only a particle with lambda_i < 1 or such a neighbour has a pair scaled (mu_i < 1).
+  listWhere(
+      policy, n, [&](Index i) { return Index(l[i] < Real(1)); }, [](Index, Index) {}, blockOffsets_, scaled_);
+  if (scaled_.empty()) return;
+  if (marked_.size() != n) marked_.assign(n, 0);  // cleared after every use
   dispatchPhaseCount(in.phases, [&](auto KC) {
     constexpr Index kc = decltype(KC)::value;
     const Index K = phaseCount<kc>(in.phases), D = K - 1;
     const FluxTerms terms{K, D, in.V0, in.alpha.data(), in.drift.data()};
     const Real twoCdV0 = Real(2) * in.diffusion * in.V0, epsH2 = in.epsH2;
     // Reads the drifts (in.drift), writes only particle i's u_k: the same for any thread count.
-    forEachParticle(policy, in.x.size(), [&](Index i) {
+    visitSeedsAndNeighbors(policy, *in.neighbors, n, scaled_, marked_, dirtyList_, [&](Index i) {
       const Vec3 xi = in.x[i];
       const Real li = l[i];
       Real all[kLanes] = {}, passed[kLanes] = {};

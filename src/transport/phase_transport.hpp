@@ -77,13 +77,16 @@ class PhaseTransport {
   // u_i = sum_k alpha^n_k,i u_k,i stays. At an interface between pure layers every pair of a
   // mixed particle is scaled by a pure neighbour's lambda = 0 (it would lose the phase it does
   // not hold): the particle cannot move its phases, and kept, buoyancy against a weak drag raises
-  // their velocities step after step (transport.json: 10 to 13 m/s at 2.5 s, in particles at
-  // rest); when such a particle loses its other phase its mixture velocity jumps to them, and a
-  // drop leaves a settled tank. Nothing for the corrections that scale no pair (none, old).
+  // their velocities step after step (transport.json at 2.5 s: 13.0 m/s with WCSPH, 15.4 with
+  // DFSPH, in particles at rest); when such a particle loses its other phase its mixture
+  // velocity jumps to them, and a drop leaves a settled tank. Only particles with a scaled pair
+  // are visited (visitSeedsAndNeighbors). Nothing for the corrections that scale no pair (none,
+  // old).
   void dropBlockedDrift(const ExecutionPolicy& policy, const TransportInputs& in, Real spacing, std::span<Vec3> uk,
-                        std::span<const Vec3> u) const;
+                        std::span<const Vec3> u);
   std::size_t allocatedBytes() const {
-    return scheme_->allocatedBytes() + partials_.capacity() * sizeof(Partial) + ukNext_.capacity() * sizeof(Vec3);
+    return scheme_->allocatedBytes() + partials_.capacity() * sizeof(Partial) + ukNext_.capacity() * sizeof(Vec3) +
+           (scaled_.capacity() + dirtyList_.capacity() + blockOffsets_.capacity()) * sizeof(Index) + marked_.capacity();
   }
 
  private:
@@ -96,6 +99,11 @@ class PhaseTransport {
   std::unique_ptr<TransportScheme> scheme_;
   std::vector<Partial> partials_;
   std::vector<Vec3> ukNext_;  // the carried velocities, before they replace u_k
+  // dropBlockedDrift: the particles with lambda_i < 1 (in increasing order), where each block's
+  // of them begin in that list, the particles visited, and whether a particle is listed among
+  // those (cleared after every use).
+  std::vector<Index> scaled_, blockOffsets_, dirtyList_;
+  std::vector<std::uint8_t> marked_;
 };
 
 }  // namespace mixsph
