@@ -89,26 +89,31 @@ void PhaseTransport::dropBlockedDrift(const ExecutionPolicy& policy, const Trans
     const Real twoCdV0 = Real(2) * in.diffusion * in.V0, epsH2 = in.epsH2;
     // Reads the drifts (in.drift), writes only particle i's u_k: the same for any thread count.
     visitSeedsAndNeighbors(policy, *in.neighbors, n, scaled_, marked_, dirtyList_, [&](Index i) {
-      const Vec3 xi = in.x[i];
       const Real li = l[i];
-      Real all[kLanes] = {}, passed[kLanes] = {};
-      forEachNeighborLane(*in.neighbors, i, [&](int t, Index j, Real w) {
-        const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
-        // F_ij over all K phases: the last one's flux is minus the others' sum.
-        Real magnitude = 0, rest = 0;
-        forEachPhase<kc ? kc - 1 : 0>(D, [&](Index k) {
-          const Real T = pairFlux(terms, geo, i, j, k);
-          magnitude += std::abs(T);
-          rest -= T;
+      Real mu = 0;
+      // lambda_i = 0 holds every pair back: mu = 0. (Its prediction went negative, so it has
+      // an outflow: F_ij > 0 for some j, and the sums below would give 0 / F exactly.)
+      if (li > Real(0)) {
+        const Vec3 xi = in.x[i];
+        Real all[kLanes] = {}, passed[kLanes] = {};
+        forEachNeighborLane(*in.neighbors, i, [&](int t, Index j, Real w) {
+          const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
+          // F_ij over all K phases: the last one's flux is minus the others' sum.
+          Real magnitude = 0, rest = 0;
+          forEachPhase<kc ? kc - 1 : 0>(D, [&](Index k) {
+            const Real T = pairFlux(terms, geo, i, j, k);
+            magnitude += std::abs(T);
+            rest -= T;
+          });
+          const Real F = w * (magnitude + std::abs(rest));
+          all[t] += F;
+          passed[t] += F * std::min(li, l[j]);
         });
-        const Real F = w * (magnitude + std::abs(rest));
-        all[t] += F;
-        passed[t] += F * std::min(li, l[j]);
-      });
-      const Real total = laneSum(all);
-      if (!(total > Real(0))) return;
-      const Real mu = std::min(Real(1), laneSum(passed) / total);
-      if (mu == Real(1)) return;
+        const Real total = laneSum(all);
+        if (!(total > Real(0))) return;
+        mu = std::min(Real(1), laneSum(passed) / total);
+        if (mu == Real(1)) return;
+      }
       Vec3* v = &uk[std::size_t(i) * K];
       Real fastest = 0;
       for (Index k = 0; k < K; ++k) fastest = std::max(fastest, norm(v[k] - u[i]));
