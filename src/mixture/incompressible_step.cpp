@@ -45,6 +45,9 @@ namespace {
 // The divergence solve acts where the fluid is at least this close to its rest density: spray
 // closes in until the density solve takes over.
 constexpr Real kDivergenceDensity = Real(0.95);
+inline bool divergenceActs(Real rho, Real rhoM) {
+  return rho >= kDivergenceDensity * rhoM;
+}
 
 // The mean of value(i) >= 0 over the n particles, summed in blocks (the same for any thread count).
 template <class Value>
@@ -182,8 +185,10 @@ struct MixtureSolver::SolveContext {
               /*pressure=*/true,
               /*fluidPoints=*/points} {}
 
-  void force() const {
-    computePressureForce(solver.policy_, solver.kernel_, solver.neighbors_, points, walls.p, f);
+  // f(pressure); with fluid = false the fluid's share is in f already (the divergence solve's
+  // first, from computeSolveDiagonal).
+  void force(bool fluid = true) const {
+    if (fluid) computePressureForce(solver.policy_, solver.kernel_, solver.neighbors_, points, walls.p, f);
     solver.walls_->addForces(solver.policy_, solver.kernel_, walls, f);
   }
   void divergence() const {
@@ -270,8 +275,13 @@ void MixtureSolver::prepareSolves() {
                             store_.getIfAdded(fields_.wallFlux));
   const Real V0 = Real(params_.restVolume());
   writeSolvePoints(policy_, V0, s.get(fields_.x), rho, s.get(fields_.rhoM), store_.get(fields_.points));
+  // The divergence solve's warm start, whose force the diagonal's pass sums too.
+  const bool divergence = params_.incompressible.divergenceSolve;
+  if (divergence) warmStartDivergence();
   const auto A = scratch.diagonal;
-  computeSolveDiagonal(policy_, kernel_, V0, neighbors_, s.get(fields_.points), b, s.get(fields_.wallGrad), A);
+  computeSolveDiagonal(policy_, kernel_, V0, neighbors_, s.get(fields_.points), b, s.get(fields_.wallGrad), A,
+                       divergence ? s.get(fields_.qSolve) : std::span<const Real>{},
+                       divergence ? store_.get(fields_.f) : std::span<Vec3>{});
   const Real floor = Real(jacobiFloor_);
   forEachParticle(policy_, store_.size(), [&](Index i) { A[i] = std::max(A[i], floor * b[i]); });
   const auto rhoM = s.get(fields_.rhoM);
@@ -292,15 +302,14 @@ void MixtureSolver::solveDivergence() {
   const auto f = c.f, v = c.v;
   const auto div = c.div;
   const Index n = c.n;
-  const auto active = [&](Index i) { return rho[i] >= kDivergenceDensity * rhoM[i]; };
-  // q is an impulse, p dt: it scales with the step.
-  const Real gamma = Real(ip.warmStart * dt_ / dtLast_);
-  forEachParticle(policy_, n, [&](Index i) { q[i] = active(i) ? gamma * q[i] : Real(0); });
+  const auto active = [&](Index i) { return divergenceActs(rho[i], rhoM[i]); };
+  // q holds its warm start, and f the fluid's share of its force (prepareSolves).
+  bool first = true;
   // div_i dt, the compression the velocities would bring in a step, where the solve acts.
   const int it = relaxedJacobi(
       policy_, errorSum_, n, ip.maxIterations, ip.divergenceTolerance, q,
       [&] {
-        c.force();
+        c.force(!std::exchange(first, false));
         forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + f[i] * b(i); });
         c.divergence();
       },
@@ -325,6 +334,15 @@ void MixtureSolver::solveDivergence() {
     for (Index k = 0; k < K; ++k) w[k] += f[i] / rhoK[k];
     u[i] += f[i] * b(i);
   });
+}
+
+void MixtureSolver::warmStartDivergence() {
+  // q is an impulse, p dt: it scales with the step. Only where the divergence solve acts.
+  const auto rho = std::as_const(store_).get(fields_.rho), rhoM = std::as_const(store_).get(fields_.rhoM);
+  const auto q = store_.get(fields_.qSolve);
+  const Real gamma = Real(params_.incompressible.warmStart * dt_ / dtLast_);
+  forEachParticle(policy_, store_.size(),
+                  [&](Index i) { q[i] = divergenceActs(rho[i], rhoM[i]) ? gamma * q[i] : Real(0); });
 }
 
 double MixtureSolver::viscousStepBound() const {

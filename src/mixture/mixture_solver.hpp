@@ -177,7 +177,8 @@ class MixtureSolver {
   void computeForces(std::span<Vec3> f, bool pressure);
   // model.pressure = "dfsph" in place of steps 3-4 (mixture/incompressible_step.cpp):
   void addIncompressibleFields();
-  void prepareSolves();         // b_i, G_i, c_i, A_i at the new positions
+  void prepareSolves();         // b_i, G_i, c_i, A_i at the new positions, q's warm start
+  void warmStartDivergence();   // q from the part before, where the divergence solve acts
   void solveDivergence();       // the velocities divergence-free
   double viscousStepBound() const;  // the explicit viscosity's largest stable step (s)
   void computeViscousForces();  // Eq. 14 and the walls' friction (dynamic: into u_k; equilibrium: fv)

@@ -1,5 +1,7 @@
 #include "mixture/pressure_solve.hpp"
 
+#include <type_traits>
+
 #include "neighbors/neighbor_lanes.hpp"
 
 namespace mixsph {
@@ -40,29 +42,44 @@ void writeSolvePoints(const ExecutionPolicy& policy, Real V0, ConstVec3ArrayView
 
 void computeSolveDiagonal(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, Real V0,
                           const NeighborList& neighbors, std::span<const Real> points, std::span<const Real> b,
-                          std::span<const Vec3> wallGrad, std::span<Real> diagonal) {
+                          std::span<const Vec3> wallGrad, std::span<Real> diagonal, std::span<const Real> q,
+                          std::span<Vec3> f) {
   const CubicSplineKernel kernel = kernelRef;  // a local copy stays in registers
-  forEachParticle(policy, Index(points.size() / kSolvePointReals), [&](Index i) {
-    const SolvePoint pi = solvePoint(points, i);
-    Real sx[kLanes] = {}, sy[kLanes] = {}, sz[kLanes] = {};  // V0 sum_j grad W_ij
-    Real px[kLanes] = {}, py[kLanes] = {}, pz[kLanes] = {};  // sum_j V_j grad W_ij
-    Real sq[kLanes] = {};                                    // sum_j b_j |grad W_ij|^2
-    forEachNeighborPoint(neighbors, points, i, pi.x, [&](int t, Index j, const Vec3& x_ij, Real Vj, Real w) {
-      const Real r2 = squaredNorm(x_ij);
-      const Real g = w * kernel.gradFactor(std::sqrt(r2));
-      sx[t] += g * x_ij.x;
-      sy[t] += g * x_ij.y;
-      sz[t] += g * x_ij.z;
-      px[t] += Vj * g * x_ij.x;
-      py[t] += Vj * g * x_ij.y;
-      pz[t] += Vj * g * x_ij.z;
-      sq[t] += b[j] * g * g * r2;
+  auto with = [&](auto force) {
+    constexpr bool F = decltype(force)::value;
+    forEachParticle(policy, Index(points.size() / kSolvePointReals), [&](Index i) {
+      const SolvePoint pi = solvePoint(points, i);
+      Real sx[kLanes] = {}, sy[kLanes] = {}, sz[kLanes] = {};  // V0 sum_j grad W_ij
+      Real px[kLanes] = {}, py[kLanes] = {}, pz[kLanes] = {};  // sum_j V_j grad W_ij
+      Real sq[kLanes] = {};                                    // sum_j b_j |grad W_ij|^2
+      Real fx[kLanes] = {}, fy[kLanes] = {}, fz[kLanes] = {};  // f_i(q), as computePressureForce sums it
+      const Real qi = F ? q[i] : Real(0);
+      forEachNeighborPoint(neighbors, points, i, pi.x, [&](int t, Index j, const Vec3& x_ij, Real Vj, Real w) {
+        const Real r2 = squaredNorm(x_ij);
+        const Real g0 = kernel.gradFactor(std::sqrt(r2));
+        const Real g = w * g0;
+        sx[t] += g * x_ij.x;
+        sy[t] += g * x_ij.y;
+        sz[t] += g * x_ij.z;
+        px[t] += Vj * g * x_ij.x;
+        py[t] += Vj * g * x_ij.y;
+        pz[t] += Vj * g * x_ij.z;
+        sq[t] += b[j] * g * g * r2;
+        if constexpr (F) {
+          const Real s = -w * g0 * Vj * (qi + q[j]);
+          fx[t] += s * x_ij.x;
+          fy[t] += s * x_ij.y;
+          fz[t] += s * x_ij.z;
+        }
+      });
+      const Vec3 G = wallGrad[i];
+      const Vec3 S = laneSum(sx, sy, sz) * V0 + G;
+      const Vec3 P = laneSum(px, py, pz) + G * Real(2);
+      diagonal[i] = b[i] * dot(S, P) + V0 * pi.V * laneSum(sq);
+      if constexpr (F) f[i] = laneSum(fx, fy, fz);
     });
-    const Vec3 G = wallGrad[i];
-    const Vec3 S = laneSum(sx, sy, sz) * V0 + G;
-    const Vec3 P = laneSum(px, py, pz) + G * Real(2);
-    diagonal[i] = b[i] * dot(S, P) + V0 * pi.V * laneSum(sq);
-  });
+  };
+  q.empty() ? with(std::false_type{}) : with(std::true_type{});
 }
 
 void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef,

@@ -53,10 +53,13 @@ inline constexpr Index kSolvePointReals = kRecordReals;
 void writeSolvePoints(const ExecutionPolicy& policy, Real V0, ConstVec3ArrayView x, std::span<const Real> rho,
                       std::span<const Real> rhoM, std::span<Real> points);
 
-// A_i of the header, with G_i `wallGrad`.
+// A_i of the header, with G_i `wallGrad`. With a pressure q (not empty), the fluid's share of
+// f_i(q) into f as well, from the same pairs: the divergence solve's first force, of its warm
+// start, costs no pass of its own.
 void computeSolveDiagonal(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, Real V0,
                           const NeighborList& neighbors, std::span<const Real> points, std::span<const Real> b,
-                          std::span<const Vec3> wallGrad, std::span<Real> diagonal);
+                          std::span<const Vec3> wallGrad, std::span<Real> diagonal, std::span<const Real> q = {},
+                          std::span<Vec3> f = {});
 
 // The fluid's share of f_i(p) (Eq. 13 without the walls).
 void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const NeighborList& neighbors,
