@@ -155,7 +155,7 @@ void BM_SolveDivergence(benchmark::State& state) {
 
 void BM_TransportNone(benchmark::State& state) {
   MixtureSolver& s = block(Index(state.range(0)));
-  const TransportInputs in = s.transportInputs();
+  const TransportInputs in = s.prepareTransport();
   std::vector<Real> next(in.alpha.size());
   for (auto _ : state) predictUnscaled(s.policy(), in, next);
   report(state, s.particleCount());
@@ -175,7 +175,7 @@ void timeLambda(benchmark::State& state, const MixtureSolver& s, const Transport
 template <bool Keep>
 void BM_TransportLambda(benchmark::State& state) {
   MixtureSolver& s = block(Index(state.range(0)));
-  timeLambda(state, s, s.transportInputs(), Keep);
+  timeLambda(state, s, s.prepareTransport(), Keep);
 }
 
 // The one-pass outflow limiter on `in`.
@@ -190,7 +190,7 @@ void timeLimiter(benchmark::State& state, const MixtureSolver& s, const Transpor
 
 void BM_TransportLimiter(benchmark::State& state) {
   MixtureSolver& s = block(Index(state.range(0)));
-  timeLimiter(state, s, s.transportInputs());
+  timeLimiter(state, s, s.prepareTransport());
 }
 
 // The correction where a quarter of the particles would go negative (as in a splash: at 0.5 s
@@ -210,7 +210,7 @@ std::vector<Vec3> splashDrift(const TransportInputs& in) {
 template <bool Keep>
 void BM_TransportLambdaSplash(benchmark::State& state) {
   MixtureSolver& s = block(Index(state.range(0)));
-  TransportInputs in = s.transportInputs();
+  TransportInputs in = s.prepareTransport();
   const std::vector<Vec3> drift = splashDrift(in);
   in.drift = drift;
   timeLambda(state, s, in, Keep);
@@ -219,7 +219,7 @@ void BM_TransportLambdaSplash(benchmark::State& state) {
 // The limiter on the same splash (its "corrected" counter: the particles it limits).
 void BM_TransportLimiterSplash(benchmark::State& state) {
   MixtureSolver& s = block(Index(state.range(0)));
-  TransportInputs in = s.transportInputs();
+  TransportInputs in = s.prepareTransport();
   const std::vector<Vec3> drift = splashDrift(in);
   in.drift = drift;
   timeLimiter(state, s, in);

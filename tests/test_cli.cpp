@@ -250,8 +250,9 @@ TEST(Cli, BenchPrintsOneRowWithMemoryByPart) {
   }
   EXPECT_NEAR(sum, row["solver_bytes_per_particle"].get<double>(), 1e-9 * sum);
   // Two phases: x, u, rho_m, id, rho, p (one each), two fractions and phase velocities, the
-  // force and the next fractions: 92 bytes of fields per particle in float.
+  // force, the next fractions and the transport's records (x and alpha_0): 108 bytes of fields
+  // per particle in float.
   if (row["precision"] == "float") {
-    EXPECT_DOUBLE_EQ(row["solver_bytes_per_particle_by_part"]["fields"].get<double>(), 92.0);
+    EXPECT_DOUBLE_EQ(row["solver_bytes_per_particle_by_part"]["fields"].get<double>(), 108.0);
   }
 }

@@ -61,7 +61,7 @@ struct Particles {
   }
 
   TransportInputs inputs(Real dt, Real diffusion) const {
-    TransportInputs in = solver->transportInputs();
+    TransportInputs in = solver->prepareTransport();
     in.dt = dt;
     in.diffusion = diffusion;
     return in;

@@ -56,6 +56,9 @@ MixtureSolver::MixtureSolver(const SolverParams& params, PhaseTable phases, Init
   fields_.drift = K == 2 ? fields_.f : store_.add<Vec3>("drift", K - 1, FieldRole::Scratch);
   fields_.alphaNext = store_.add<Real>("alphaNext", K, FieldRole::Scratch);
   if (params_.pressure == PressureSolver::Dfsph) addIncompressibleFields();
+  if (K == 2 && !params_.transport.keepFluxes)
+    fields_.fluxPoints =
+        fields_.points.valid() ? fields_.points : store_.add<Real>("fluxPoints", kRecordReals, FieldRole::Scratch);
 
   const Index n = Index(fluid.x.size());
   initialCount_ = n;
@@ -430,9 +433,18 @@ TransportInputs MixtureSolver::transportInputs() const {
   return in;
 }
 
+TransportInputs MixtureSolver::prepareTransport() {
+  TransportInputs in = transportInputs();
+  if (fields_.fluxPoints.valid()) {
+    writeFluxPoints(policy_, in.x, in.alpha, store_.get(fields_.fluxPoints));
+    in.points = std::as_const(store_).get(fields_.fluxPoints);
+  }
+  return in;
+}
+
 void MixtureSolver::transportPhases() {
   const FieldStore& s = store_;
-  const TransportInputs in = transportInputs();
+  const TransportInputs in = prepareTransport();
   transportReport_ = transport_.transport(policy_, in, store_.get(fields_.alphaNext));
   // drop_blocked_drift: before the carry, which then carries the velocities the phases kept.
   if (params_.transport.dropBlockedDrift)

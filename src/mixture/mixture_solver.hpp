@@ -55,6 +55,7 @@ struct FluidFields {
   FieldId<Real> wallFlux;  // c_i = sum_b V_b v_b . grad W_ib; only with moving walls
   FieldId<Real> pBefore;   // the density solve's iterate before the last (Chebyshev); only if chebyshev > 0
   FieldId<Real> points;    // x_i and V_i, kSolvePointReals per particle (mixture/pressure_solve.hpp)
+  FieldId<Real> fluxPoints;  // the transport's x_i and alpha_0,i (two phases; in points' storage with DFSPH)
 };
 
 // The parts of the steps and what the incompressible solves did (model.pressure = "dfsph").
@@ -135,7 +136,9 @@ class MixtureSolver {
   const TransportReport& lastTransport() const { return transportReport_; }
   const PressureReport& lastPressure() const { return pressureReport_; }
   // What the phase transport reads, from the current state (step 8; also for the benchmarks and
-  // the transport's tests).
+  // the transport's tests), the records of TransportInputs::points written first (two phases).
+  TransportInputs prepareTransport();
+  // The same without the records (points empty): the pair loops then read x and alpha one by one.
   TransportInputs transportInputs() const;
   // Bytes the solver holds between steps, by part.
   struct MemoryUse {

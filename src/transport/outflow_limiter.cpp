@@ -23,21 +23,34 @@ Real predictWithOutflows(const TransportInputs& in, const CubicSplineKernel& ker
   // Per lane: sum T and sum |T| of phases 0..K-2, and of the last phase's flux (unless K = 2).
   Real acc[KC ? KC : kMaxPhases][kLanes] = {};
   Real mag[KC ? KC : kMaxPhases][kLanes] = {};
-  forEachNeighborLane(*in.neighbors, i, [&](int t, Index j, Real w) {
-    const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
-    // w is 0 or 1, so w T is exact and w |T| = |w T|.
-    Real rest = 0;
-    forEachPhase<KC ? KC - 1 : 0>(D, [&](Index k) {
-      const Real T = pairFlux(terms, geo, i, j, k);
-      acc[k][t] += w * T;
-      mag[k][t] += w * std::abs(T);
-      rest -= T;
-    });
-    if constexpr (!kTwo) {
-      acc[D][t] += w * rest;
-      mag[D][t] += w * std::abs(rest);
+  if constexpr (kTwo) {
+    if (!in.points.empty()) {
+      // The records of the transport's points (forEachFluxNeighbor): the same arithmetic.
+      const Vec3 qi = terms.q[i];
+      const Real ai = terms.alpha[std::size_t(i) * 2];
+      forEachFluxNeighbor(in, i, xi, [&](int t, Index, const Vec3& x_ij, const Vec3& qj, Real aj, Real w) {
+        const Real T = pairFluxOf(terms.V0, fluxGeometry(kernel, twoCdV0, epsH2, x_ij), qi, qj, ai, aj);
+        acc[0][t] += w * T;
+        mag[0][t] += w * std::abs(T);
+      });
     }
-  });
+  }
+  if (!kTwo || in.points.empty())
+    forEachNeighborLane(*in.neighbors, i, [&](int t, Index j, Real w) {
+      const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
+      // w is 0 or 1, so w T is exact and w |T| = |w T|.
+      Real rest = 0;
+      forEachPhase<KC ? KC - 1 : 0>(D, [&](Index k) {
+        const Real T = pairFlux(terms, geo, i, j, k);
+        acc[k][t] += w * T;
+        mag[k][t] += w * std::abs(T);
+        rest -= T;
+      });
+      if constexpr (!kTwo) {
+        acc[D][t] += w * rest;
+        mag[D][t] += w * std::abs(rest);
+      }
+    });
   const Real* a = &in.alpha[std::size_t(i) * K];
   Real net[KC ? KC : kMaxPhases], total[KC ? KC : kMaxPhases];
   for (Index k = 0; k < D; ++k) {
@@ -87,6 +100,19 @@ void limitPrediction(const TransportInputs& in, const CubicSplineKernel& kernel,
   Real acc[KC ? KC - 1 : kMaxPhases][kLanes] = {};
   // Adds the pairs (i, js[t]) with weights ws[t]: their factors, or their changes.
   auto add = [&](const Index* js, const Real* ws) {
+    if constexpr (KC == 2) {
+      if (!in.points.empty()) {
+        // The records of the transport's points (FluxGroup): the same arithmetic.
+        const FluxGroup g(in, js);
+        const Vec3 qi = terms.q[i];
+        const Real ai = terms.alpha[std::size_t(i) * 2];
+        for (int t = 0; t < kLanes; ++t) {
+          const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, g.offset(xi, t));
+          acc[0][t] += ws[t] * pairFluxOf(terms.V0, geo, qi, g.q(t), ai, g.a[t]);
+        }
+        return;
+      }
+    }
     for (int t = 0; t < kLanes; ++t) {
       const Index j = js[t];
       const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);

@@ -33,7 +33,23 @@ struct TransportInputs {
   ConstVec3ArrayView x;         // positions the fluxes are evaluated at
   std::span<const Real> alpha;  // alpha^n, K per particle
   std::span<const Vec3> drift;  // alpha_k u_mk of phases 0..K-2, K-1 per particle
+  // Optional, with two phases: x_i and alpha_0,i together (kRecordReals per particle,
+  // writeFluxPoints), which the pair loops read with one 16-byte load per neighbour
+  // (forEachNeighborRecord) where they read the four from three columns and alpha one by one.
+  std::span<const Real> points;
 };
+
+// The records of TransportInputs::points from x and alpha (two phases).
+inline void writeFluxPoints(const ExecutionPolicy& policy, ConstVec3ArrayView x, std::span<const Real> alpha,
+                            std::span<Real> points) {
+  forEachParticle(policy, x.size(), [&](Index i) {
+    Real* r = &points[std::size_t(i) * kRecordReals];
+    r[0] = x.x[i];
+    r[1] = x.y[i];
+    r[2] = x.z[i];
+    r[3] = alpha[std::size_t(i) * 2];
+  });
+}
 
 // What a pair's fluxes share across phases: grad W_ij and the diffusion factor
 // 2 C_d V0 (x_ij . grad W_ij) / (x_ij . x_ij + eps h^2). Zero beyond the support radius, so
@@ -80,10 +96,40 @@ struct FluxTerms {
 // changes sign exactly (the sums q_i + q_j and geo.diffusion are symmetric). The neighbour's
 // offsets are in 32-bit arithmetic (j K < 2^32 for any scene that fits in memory), as vector
 // gathers take them.
-inline Real pairFlux(const FluxTerms& c, const FluxGeometry& geo, Index i, Index j, Index k) {
-  const Real Tm = -c.V0 * dot(c.q[std::size_t(i) * c.D + k] + c.q[j * c.D + k], geo.gradW);
-  const Real Td = geo.diffusion * (c.alpha[std::size_t(i) * c.K + k] - c.alpha[j * c.K + k]);
+// The same from the phase's drifts q and fractions a of the two particles.
+inline Real pairFluxOf(Real V0, const FluxGeometry& geo, const Vec3& qi, const Vec3& qj, Real ai, Real aj) {
+  const Real Tm = -V0 * dot(qi + qj, geo.gradW);
+  const Real Td = geo.diffusion * (ai - aj);
   return Tm + Td;
+}
+inline Real pairFlux(const FluxTerms& c, const FluxGeometry& geo, Index i, Index j, Index k) {
+  return pairFluxOf(c.V0, geo, c.q[std::size_t(i) * c.D + k], c.q[j * c.D + k], c.alpha[std::size_t(i) * c.K + k],
+                    c.alpha[j * c.K + k]);
+}
+
+// What the fluxes read of a group of kLanes neighbours js, two phases: x_j and alpha_0,j from
+// the records of TransportInputs::points, the drifts q_j, gathered with one 16-byte load per
+// neighbour and value (gatherRecords, gatherVec3) where the lanes read seven values one by one.
+struct FluxGroup {
+  alignas(32) Real x[kLanes], y[kLanes], z[kLanes], a[kLanes], qx[kLanes], qy[kLanes], qz[kLanes];
+  FluxGroup(const TransportInputs& in, const Index* js) {
+    gatherRecords(in.points.data(), js, x, y, z, a);
+    gatherVec3(in.drift, js, qx, qy, qz);
+  }
+  Vec3 offset(const Vec3& xi, int t) const { return Vec3(xi.x - x[t], xi.y - y[t], xi.z - z[t]); }  // x_ij
+  Vec3 q(int t) const { return Vec3(qx[t], qy[t], qz[t]); }
+};
+
+// fn(t, j, x_ij, q_j, alpha_0,j, w) for every lane of every group of i's neighbours (FluxGroup),
+// w as forEachNeighborLane's. (The lambda correction's rounds, which skip most groups and read
+// the lambdas of the rest one by one, took as long so: 1.78 against 1.65 ms per step over
+// transport.json's first 0.6 s.)
+template <class Fn>
+inline void forEachFluxNeighbor(const TransportInputs& in, Index i, const Vec3& xi, Fn&& fn) {
+  forEachNeighborGroup(*in.neighbors, i, [&](const Index* js, int m, Index) {
+    const FluxGroup g(in, js);
+    for (int t = 0; t < kLanes; ++t) fn(t, js[t], g.offset(xi, t), g.q(t), g.a[t], t < m ? Real(1) : Real(0));
+  });
 }
 
 // alpha~ of a particle from its per-lane flux sums: phases 0..K-2 from theirs, the last from
@@ -193,6 +239,19 @@ inline bool predictParticle(const TransportInputs& in, const CubicSplineKernel& 
   const FluxTerms terms{K, D, in.V0, in.alpha.data(), in.drift.data()};
   Flux* kept = pairFluxes ? pairFluxes + pairFluxSlot(*in.neighbors, i) * D : nullptr;
   Real acc[KC ? KC : kMaxPhases][kLanes] = {};
+  if constexpr (KC == 2 && std::is_same_v<Flux, Real>) {
+    if (!in.points.empty()) {
+      // pairFlux with the neighbour's x_j and alpha_0,j from its record: the same arithmetic.
+      const Vec3 qi = terms.q[i];
+      const Real ai = terms.alpha[std::size_t(i) * 2];
+      forEachFluxNeighbor(in, i, xi, [&](int t, Index j, const Vec3& x_ij, const Vec3& qj, Real aj, Real w) {
+        const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, x_ij);
+        acc[0][t] += w * weight(j) * pairFluxOf(terms.V0, geo, qi, qj, ai, aj);
+      });
+      for (Index k = 0; k < K; ++k) out[k] = in.alpha[std::size_t(i) * K + k];
+      return finishPrediction(terms, in.dt, acc, out);
+    }
+  }
   forEachNeighborLane(*in.neighbors, i, [&](int t, Index j, Real w, std::size_t slot) {
     const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
     const Real wij = w * weight(j);

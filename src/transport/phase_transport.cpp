@@ -96,19 +96,32 @@ void PhaseTransport::dropBlockedDrift(const ExecutionPolicy& policy, const Trans
       if (li > Real(0)) {
         const Vec3 xi = in.x[i];
         Real all[kLanes] = {}, passed[kLanes] = {};
-        forEachNeighborLane(*in.neighbors, i, [&](int t, Index j, Real w) {
-          const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
-          // F_ij over all K phases: the last one's flux is minus the others' sum.
-          Real magnitude = 0, rest = 0;
-          forEachPhase<kc ? kc - 1 : 0>(D, [&](Index k) {
-            const Real T = pairFlux(terms, geo, i, j, k);
-            magnitude += std::abs(T);
-            rest -= T;
-          });
+        // F_ij over all K phases: the last one's flux is minus the others' sum.
+        auto add = [&](int t, Index j, Real w, Real magnitude, Real rest) {
           const Real F = w * (magnitude + std::abs(rest));
           all[t] += F;
           passed[t] += F * std::min(li, l[j]);
-        });
+        };
+        if (kc == 2 && !in.points.empty()) {
+          // The records of the transport's points, as the prediction reads them.
+          const Vec3 qi = terms.q[i];
+          const Real ai = terms.alpha[std::size_t(i) * 2];
+          forEachFluxNeighbor(in, i, xi, [&](int t, Index j, const Vec3& x_ij, const Vec3& qj, Real aj, Real w) {
+            const Real T = pairFluxOf(terms.V0, fluxGeometry(kernel, twoCdV0, epsH2, x_ij), qi, qj, ai, aj);
+            add(t, j, w, Real(0) + std::abs(T), Real(0) - T);
+          });
+        } else {
+          forEachNeighborLane(*in.neighbors, i, [&](int t, Index j, Real w) {
+            const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
+            Real magnitude = 0, rest = 0;
+            forEachPhase<kc ? kc - 1 : 0>(D, [&](Index k) {
+              const Real T = pairFlux(terms, geo, i, j, k);
+              magnitude += std::abs(T);
+              rest -= T;
+            });
+            add(t, j, w, magnitude, rest);
+          });
+        }
         const Real total = laneSum(all);
         if (!(total > Real(0))) return;
         mu = std::min(Real(1), laneSum(passed) / total);
