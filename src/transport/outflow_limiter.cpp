@@ -25,11 +25,8 @@ Real predictWithOutflows(const TransportInputs& in, const CubicSplineKernel& ker
   Real mag[KC ? KC : kMaxPhases][kLanes] = {};
   if constexpr (kTwo) {
     if (!in.points.empty()) {
-      // The records of the transport's points (forEachFluxNeighbor): the same arithmetic.
-      const Vec3 qi = terms.q[i];
-      const Real ai = terms.alpha[std::size_t(i) * 2];
-      forEachFluxNeighbor(in, i, xi, [&](int t, Index, const Vec3& x_ij, const Vec3& qj, Real aj, Real w) {
-        const Real T = pairFluxOf(terms.V0, fluxGeometry(kernel, twoCdV0, epsH2, x_ij), qi, qj, ai, aj);
+      // The records of the transport's points (forEachTwoPhaseFlux): the same arithmetic.
+      forEachTwoPhaseFlux(in, kernel, i, [&](int t, Index, Real T, Real w) {
         acc[0][t] += w * T;
         mag[0][t] += w * std::abs(T);
       });
@@ -98,18 +95,14 @@ void limitPrediction(const TransportInputs& in, const CubicSplineKernel& kernel,
   if (limited)
     for (Index k = 0; k < K; ++k) pred[k] = in.alpha[std::size_t(i) * K + k];
   Real acc[KC ? KC - 1 : kMaxPhases][kLanes] = {};
+  const TwoPhaseFluxes fluxes(in, kernel, i);
   // Adds the pairs (i, js[t]) with weights ws[t]: their factors, or their changes.
   auto add = [&](const Index* js, const Real* ws) {
     if constexpr (KC == 2) {
       if (!in.points.empty()) {
         // The records of the transport's points (FluxGroup): the same arithmetic.
         const FluxGroup g(in, js);
-        const Vec3 qi = terms.q[i];
-        const Real ai = terms.alpha[std::size_t(i) * 2];
-        for (int t = 0; t < kLanes; ++t) {
-          const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, g.offset(xi, t));
-          acc[0][t] += ws[t] * pairFluxOf(terms.V0, geo, qi, g.q(t), ai, g.a[t]);
-        }
+        for (int t = 0; t < kLanes; ++t) acc[0][t] += ws[t] * fluxes.of(g, t);
         return;
       }
     }

@@ -120,15 +120,37 @@ struct FluxGroup {
   Vec3 q(int t) const { return Vec3(qx[t], qy[t], qz[t]); }
 };
 
-// fn(t, j, x_ij, q_j, alpha_0,j, w) for every lane of every group of i's neighbours (FluxGroup),
-// w as forEachNeighborLane's. (The lambda correction's rounds, which skip most groups and read
-// the lambdas of the rest one by one, took as long so: 1.78 against 1.65 ms per step over
-// transport.json's first 0.6 s.)
+// What the flux of phase 0 of a pair (i, j) from the records needs of particle i: its position,
+// drift and alpha_0,i, and the pair geometry's constants. of(g, t) is pairFlux's T_ij of phase 0
+// for the neighbour in lane t of g, the same arithmetic (with two phases, the pair's fluxes).
+struct TwoPhaseFluxes {
+  const CubicSplineKernel& kernel;
+  Real V0, twoCdV0, epsH2;
+  Vec3 xi, qi;
+  Real ai;
+  TwoPhaseFluxes(const TransportInputs& in, const CubicSplineKernel& k, Index i)
+      : kernel(k),
+        V0(in.V0),
+        twoCdV0(Real(2) * in.diffusion * in.V0),
+        epsH2(in.epsH2),
+        xi(in.x[i]),
+        qi(in.drift[std::size_t(i) * (in.phases - 1)]),
+        ai(in.alpha[std::size_t(i) * in.phases]) {}
+  Real of(const FluxGroup& g, int t) const {
+    return pairFluxOf(V0, fluxGeometry(kernel, twoCdV0, epsH2, g.offset(xi, t)), qi, g.q(t), ai, g.a[t]);
+  }
+};
+
+// fn(t, j, T_ij, w) for every lane of every group of i's neighbours, two phases, from the
+// records (FluxGroup), w as forEachNeighborLane's. (The lambda correction's rounds, which skip
+// most groups and read the lambdas of the rest one by one, took as long so: 1.78 against
+// 1.65 ms per step over transport.json's first 0.6 s.)
 template <class Fn>
-inline void forEachFluxNeighbor(const TransportInputs& in, Index i, const Vec3& xi, Fn&& fn) {
+inline void forEachTwoPhaseFlux(const TransportInputs& in, const CubicSplineKernel& kernel, Index i, Fn&& fn) {
+  const TwoPhaseFluxes fluxes(in, kernel, i);
   forEachNeighborGroup(*in.neighbors, i, [&](const Index* js, int m, Index) {
     const FluxGroup g(in, js);
-    for (int t = 0; t < kLanes; ++t) fn(t, js[t], g.offset(xi, t), g.q(t), g.a[t], t < m ? Real(1) : Real(0));
+    for (int t = 0; t < kLanes; ++t) fn(t, js[t], fluxes.of(g, t), t < m ? Real(1) : Real(0));
   });
 }
 
@@ -242,12 +264,7 @@ inline bool predictParticle(const TransportInputs& in, const CubicSplineKernel& 
   if constexpr (KC == 2 && std::is_same_v<Flux, Real>) {
     if (!in.points.empty()) {
       // pairFlux with the neighbour's x_j and alpha_0,j from its record: the same arithmetic.
-      const Vec3 qi = terms.q[i];
-      const Real ai = terms.alpha[std::size_t(i) * 2];
-      forEachFluxNeighbor(in, i, xi, [&](int t, Index j, const Vec3& x_ij, const Vec3& qj, Real aj, Real w) {
-        const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, x_ij);
-        acc[0][t] += w * weight(j) * pairFluxOf(terms.V0, geo, qi, qj, ai, aj);
-      });
+      forEachTwoPhaseFlux(in, kernel, i, [&](int t, Index j, Real T, Real w) { acc[0][t] += w * weight(j) * T; });
       for (Index k = 0; k < K; ++k) out[k] = in.alpha[std::size_t(i) * K + k];
       return finishPrediction(terms, in.dt, acc, out);
     }

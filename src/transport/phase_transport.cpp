@@ -104,12 +104,8 @@ void PhaseTransport::dropBlockedDrift(const ExecutionPolicy& policy, const Trans
         };
         if (kc == 2 && !in.points.empty()) {
           // The records of the transport's points, as the prediction reads them.
-          const Vec3 qi = terms.q[i];
-          const Real ai = terms.alpha[std::size_t(i) * 2];
-          forEachFluxNeighbor(in, i, xi, [&](int t, Index j, const Vec3& x_ij, const Vec3& qj, Real aj, Real w) {
-            const Real T = pairFluxOf(terms.V0, fluxGeometry(kernel, twoCdV0, epsH2, x_ij), qi, qj, ai, aj);
-            add(t, j, w, Real(0) + std::abs(T), Real(0) - T);
-          });
+          forEachTwoPhaseFlux(
+              in, kernel, i, [&](int t, Index j, Real T, Real w) { add(t, j, w, Real(0) + std::abs(T), Real(0) - T); });
         } else {
           forEachNeighborLane(*in.neighbors, i, [&](int t, Index j, Real w) {
             const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
