@@ -63,26 +63,28 @@ double meanOver(const ExecutionPolicy& policy, BlockReduction<double>& sum, Inde
          double(std::max<Index>(n, 1));
 }
 
-// The relaxed Jacobi of both solves. evaluate() applies the current pressures (forces, predicted
-// velocities, their divergence); error(i) is then particle i's compression still to remove where
-// positive, its expansion where negative. update(i, r) is particle i's pressure x[i] changed by
-// the share omega of what removes r: the whole compression, and of an expansion what exceeds the release band, so
-// that an impact's pressure goes once the impact has been stopped, while a fluid at rest keeps
-// the warm start's (release() below). The loop stops after an evaluation whose mean compression is
-// within the tolerance, so that the pressures and the forces they give are those of that
-// evaluation, but not before one update: the tolerance is on the mean, and a warm-started
-// pressure left alone where a few particles are compressed decays by warm_start every step
+// The relaxed Jacobi of both solves. evaluate(true) applies the current pressures (forces, predicted
+// velocities, their divergence), evaluate(false) only their forces; error(i) is then particle i's compression still to
+// remove where positive, its expansion where negative. update(i, r) is particle i's pressure x[i] changed by the share
+// omega of what removes r: the whole compression, and of an expansion what exceeds the release band, so that an
+// impact's pressure goes once the impact has been stopped, while a fluid at rest keeps the warm start's (release()
+// below). The loop stops after an evaluation whose mean compression is within the tolerance, so that the pressures and
+// the forces they give are those of that evaluation, but not before one update: the tolerance is on the mean, and a
+// warm-started pressure left alone where a few particles are compressed decays by warm_start every step
 // (transport_small.json blew up at 0.48 s when the first evaluation could end the solve).
-// Returns the evaluations.
+// Where the first evaluation is within the tolerance already, that one update is taken and the
+// solve ends with its forces, without evaluating the divergence again: a relaxed Jacobi update
+// leaves a residual within the tolerance within it (the divergence solve, warm-started, ends so
+// in every part of transport.json's whole run, where the evaluation after its update only
+// confirmed it). Returns the evaluations of the forces.
 //
-// With `chebyshev` (rho > 0, and `before` the storage for the iterate before the last), the updates from the kChebyshevFrom-th on are extrapolated from that
-// iterate (Golub & Varga's Chebyshev semi-iteration, as Wang 2015 accelerates the Jacobi of
-// projective and position-based dynamics): x <- max(0, before + w_k (J(x) - before)),
-// w_k = 4 / (4 - rho^2 w_k-1), the first 2 / (2 - rho^2). Jacobi damps a pressure missing over
-// a whole region (an impact, a deep column) by about 1 % an evaluation, the extrapolation by
-// several times that; a solve that ends within kChebyshevFrom evaluations, the usual case, is
-// plain relaxed Jacobi. rho = 0.99 stopped at the mean compression with the pressure of the
-// hydrostatic check 30 and 44 % off (0.9: within 2.4 %, as Jacobi), and the tank at rest gained
+// With `chebyshev` (rho > 0, and `before` the storage for the iterate before the last), the updates from the
+// kChebyshevFrom-th on are extrapolated from that iterate (Golub & Varga's Chebyshev semi-iteration, as Wang 2015
+// accelerates the Jacobi of projective and position-based dynamics): x <- max(0, before + w_k (J(x) - before)), w_k = 4
+// / (4 - rho^2 w_k-1), the first 2 / (2 - rho^2). Jacobi damps a pressure missing over a whole region (an impact, a
+// deep column) by about 1 % an evaluation, the extrapolation by several times that; a solve that ends within
+// kChebyshevFrom evaluations, the usual case, is plain relaxed Jacobi. rho = 0.99 stopped at the mean compression with
+// the pressure of the hydrostatic check 30 and 44 % off (0.9: within 2.4 %, as Jacobi), and the tank at rest gained
 // energy (0.95: 1.8e-5 of it, bound 1e-5).
 struct Chebyshev {
   double rho = 0;
@@ -100,10 +102,14 @@ int relaxedJacobi(const ExecutionPolicy& policy, BlockReduction<double>& sum, In
   const double rho2 = chebyshev.rho * chebyshev.rho;
   double w = 1;
   for (int it = 1;; ++it) {
-    evaluate();
-    if ((it >= 2 && meanOver(policy, sum, n, [&](Index i) { return std::max(Real(0), error(i)); }) <= tolerance) ||
-        it >= maxIterations)
-      return it;
+    evaluate(true);
+    const bool within = meanOver(policy, sum, n, [&](Index i) { return std::max(Real(0), error(i)); }) <= tolerance;
+    if ((it >= 2 && within) || it >= maxIterations) return it;
+    if (it == 1 && within) {
+      forEachParticle(policy, n, [&](Index i) { x[i] = update(i, error(i)); });
+      evaluate(false);
+      return 2;
+    }
     if (!extrapolate || it < kChebyshevFrom) {
       const bool keep = extrapolate && it == kChebyshevFrom - 1 && it + 1 < maxIterations;
       forEachParticle(policy, n, [&](Index i) {
@@ -308,8 +314,9 @@ void MixtureSolver::solveDivergence() {
   // div_i dt, the compression the velocities would bring in a step, where the solve acts.
   const int it = relaxedJacobi(
       policy_, errorSum_, n, ip.maxIterations, ip.divergenceTolerance, q,
-      [&] {
+      [&](bool measure) {
         c.force(!std::exchange(first, false));
+        if (!measure) return;
         forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + f[i] * b(i); });
         c.divergence();
       },
@@ -407,8 +414,9 @@ void MixtureSolver::solveDensity() {
   // rho / rho_m after the step, as far as it exceeds 1.
   const int it = relaxedJacobi(
       policy_, errorSum_, n, ip.maxIterations, ip.densityTolerance, p,
-      [&] {
+      [&](bool measure) {
         c.force();
+        if (!measure) return;
         forEachParticle(policy_, n, [&](Index i) {
           const Vec3 fi = fv.empty() ? f[i] : fv[i] + f[i];
           v[i] = u[i] + (fi * b(i) + g) * dt;
