@@ -197,6 +197,11 @@ struct MixtureSolver::SolveContext {
     if (fluid) computePressureForce(solver.policy_, solver.kernel_, solver.neighbors_, points, walls.p, f);
     solver.walls_->addForces(solver.policy_, solver.kernel_, walls, f);
   }
+  // f(pressure), and the fluid's share of f(p2) into f2 from the same pairs.
+  void forceAnd(std::span<const Real> p2, std::span<Vec3> f2) const {
+    computePressureForces(solver.policy_, solver.kernel_, solver.neighbors_, points, walls.p, f, p2, f2);
+    solver.walls_->addForces(solver.policy_, solver.kernel_, walls, f);
+  }
   void divergence() const {
     computeVelocityDivergence(solver.policy_, solver.kernel_, Real(solver.params_.restVolume()), solver.neighbors_,
                               points, v, wallGrad, wallFlux, div);
@@ -284,6 +289,10 @@ void MixtureSolver::prepareSolves() {
   // The divergence solve's warm start, whose force the diagonal's pass sums too.
   const bool divergence = params_.incompressible.divergenceSolve;
   if (divergence) warmStartDivergence();
+  // The density solve's warm start: neither the divergence solve nor the viscous forces read p.
+  const Real gamma = Real(params_.incompressible.warmStart);
+  const auto p = store_.get(fields_.p);
+  forEachParticle(policy_, store_.size(), [&](Index i) { p[i] *= gamma; });
   const auto A = scratch.diagonal;
   computeSolveDiagonal(policy_, kernel_, V0, neighbors_, s.get(fields_.points), b, s.get(fields_.wallGrad), A,
                        divergence ? s.get(fields_.qSolve) : std::span<const Real>{},
@@ -309,12 +318,22 @@ void MixtureSolver::solveDivergence() {
   const auto div = c.div;
   const Index n = c.n;
   const auto active = [&](Index i) { return divergenceActs(rho[i], rhoM[i]); };
-  // q holds its warm start, and f the fluid's share of its force (prepareSolves).
+  // q holds its warm start, and f the fluid's share of its force (prepareSolves). Where the
+  // solve ends with an evaluation of the forces alone, v is free until the density solve, and
+  // that pass sums the fluid's share of the density solve's first force (its warm start p,
+  // prepareSolves) into it too.
   bool first = true;
+  const auto p = std::as_const(store_).get(fields_.p);
+  densityForceHeld_ = false;
   // div_i dt, the compression the velocities would bring in a step, where the solve acts.
   const int it = relaxedJacobi(
       policy_, errorSum_, n, ip.maxIterations, ip.divergenceTolerance, q,
       [&](bool measure) {
+        if (!measure && !first) {
+          c.forceAnd(p, v);
+          densityForceHeld_ = true;
+          return;
+        }
         c.force(!std::exchange(first, false));
         if (!measure) return;
         forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + f[i] * b(i); });
@@ -409,13 +428,19 @@ void MixtureSolver::solveDensity() {
   const auto div = c.div;
   const Index n = c.n;
   const Real invDt2 = Real(1) / (dt * dt);
-  const Real gamma = Real(ip.warmStart);
-  forEachParticle(policy_, n, [&](Index i) { p[i] *= gamma; });
+  // p holds its warm start (prepareSolves); v the fluid's share of its force where the divergence
+  // solve's last pass summed it.
+  bool held = std::exchange(densityForceHeld_, false);
   // rho / rho_m after the step, as far as it exceeds 1.
   const int it = relaxedJacobi(
       policy_, errorSum_, n, ip.maxIterations, ip.densityTolerance, p,
       [&](bool measure) {
-        c.force();
+        if (std::exchange(held, false)) {
+          forEachParticle(policy_, n, [&](Index i) { f[i] = v[i]; });
+          c.force(false);
+        } else {
+          c.force();
+        }
         if (!measure) return;
         forEachParticle(policy_, n, [&](Index i) {
           const Vec3 fi = fv.empty() ? f[i] : fv[i] + f[i];

@@ -180,7 +180,7 @@ class MixtureSolver {
   void computeForces(std::span<Vec3> f, bool pressure);
   // model.pressure = "dfsph" in place of steps 3-4 (mixture/incompressible_step.cpp):
   void addIncompressibleFields();
-  void prepareSolves();         // b_i, G_i, c_i, A_i at the new positions, q's warm start
+  void prepareSolves();         // b_i, G_i, c_i, A_i at the new positions, q's and p's warm starts
   void warmStartDivergence();   // q from the part before, where the divergence solve acts
   void solveDivergence();       // the velocities divergence-free
   double viscousStepBound() const;  // the explicit viscosity's largest stable step (s)
@@ -219,6 +219,8 @@ class MixtureSolver {
   Index initialCount_ = 0, removed_ = 0, emitted_ = 0, sunk_ = 0;
   std::vector<std::unique_ptr<PhaseControl>> controls_;
   bool heldLast_ = false;
+  // DFSPH: the fluid's share of the density solve's first force is in v (solveDivergence).
+  bool densityForceHeld_ = false;
   double controlMs_ = 0;  // of the current step
   std::vector<Emitter> emitters_;
   std::vector<Box> sinks_;

@@ -82,23 +82,51 @@ void computeSolveDiagonal(const ExecutionPolicy& policy, const CubicSplineKernel
   q.empty() ? with(std::false_type{}) : with(std::true_type{});
 }
 
-void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef,
-                          const NeighborList& neighbors, std::span<const Real> points, std::span<const Real> p,
-                          std::span<Vec3> f) {
+namespace {
+
+// f(p) into f and, with p2 not empty, f(p2) into f2, from the same pairs.
+void pressureForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, const NeighborList& neighbors,
+                    std::span<const Real> points, std::span<const Real> p, std::span<Vec3> f, std::span<const Real> p2,
+                    std::span<Vec3> f2) {
   const CubicSplineKernel kernel = kernelRef;
-  forEachParticle(policy, Index(points.size() / kSolvePointReals), [&](Index i) {
-    const Vec3 xi = solvePoint(points, i).x;
-    const Real pi = p[i];
-    Real fx[kLanes] = {}, fy[kLanes] = {}, fz[kLanes] = {};
-    forEachNeighborPoint(neighbors, points, i, xi, [&](int t, Index j, const Vec3& x_ij, Real Vj, Real w) {
-      const Real g = kernel.gradFactor(std::sqrt(squaredNorm(x_ij)));
-      const Real s = -w * g * Vj * (pi + p[j]);
-      fx[t] += s * x_ij.x;
-      fy[t] += s * x_ij.y;
-      fz[t] += s * x_ij.z;
+  auto with = [&](auto two) {
+    constexpr bool T2 = decltype(two)::value;
+    forEachParticle(policy, Index(points.size() / kSolvePointReals), [&](Index i) {
+      const Vec3 xi = solvePoint(points, i).x;
+      const Real pi = p[i], qi = T2 ? p2[i] : Real(0);
+      Real fx[kLanes] = {}, fy[kLanes] = {}, fz[kLanes] = {};
+      Real gx[kLanes] = {}, gy[kLanes] = {}, gz[kLanes] = {};
+      forEachNeighborPoint(neighbors, points, i, xi, [&](int t, Index j, const Vec3& x_ij, Real Vj, Real w) {
+        const Real g = kernel.gradFactor(std::sqrt(squaredNorm(x_ij)));
+        const Real s = -w * g * Vj * (pi + p[j]);
+        fx[t] += s * x_ij.x;
+        fy[t] += s * x_ij.y;
+        fz[t] += s * x_ij.z;
+        if constexpr (T2) {
+          const Real s2 = -w * g * Vj * (qi + p2[j]);
+          gx[t] += s2 * x_ij.x;
+          gy[t] += s2 * x_ij.y;
+          gz[t] += s2 * x_ij.z;
+        }
+      });
+      f[i] = laneSum(fx, fy, fz);
+      if constexpr (T2) f2[i] = laneSum(gx, gy, gz);
     });
-    f[i] = laneSum(fx, fy, fz);
-  });
+  };
+  p2.empty() ? with(std::false_type{}) : with(std::true_type{});
+}
+
+}  // namespace
+
+void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const NeighborList& neighbors,
+                          std::span<const Real> points, std::span<const Real> p, std::span<Vec3> f) {
+  pressureForces(policy, kernel, neighbors, points, p, f, {}, {});
+}
+
+void computePressureForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel,
+                           const NeighborList& neighbors, std::span<const Real> points, std::span<const Real> p,
+                           std::span<Vec3> f, std::span<const Real> p2, std::span<Vec3> f2) {
+  pressureForces(policy, kernel, neighbors, points, p, f, p2, f2);
 }
 
 void computeVelocityDivergence(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, Real V0,
