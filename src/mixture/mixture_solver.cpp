@@ -363,8 +363,10 @@ void MixtureSolver::computeForces(std::span<Vec3> f, bool pressure) {
   // the next solve's warm start).
   const std::span<const Real> p = pressure ? s.get(fields_.p) : std::span<const Real>{};
   PairForceParams c{Real(params_.viscosity), epsH2, Real(params_.restVolume())};
+  // Without pressure (DFSPH's viscous force) the solves' points hold the positions.
+  const std::span<const Real> points = pressure ? std::span<const Real>{} : s.getIfAdded(fields_.points);
   computePairForces(policy_, kernel_, c, neighbors_, s.get(fields_.x), s.get(fields_.u), s.get(fields_.rho), p,
-                    s.get(fields_.rhoM), f);
+                    s.get(fields_.rhoM), f, points);
   BoundaryModel::ForceInputs in{s.get(fields_.x),
                                 s.get(fields_.u),
                                 s.get(fields_.rho),

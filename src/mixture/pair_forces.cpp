@@ -11,7 +11,7 @@ namespace {
 template <bool Pressure>
 void pairForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, const PairForceParams& c,
                 const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Vec3> u, std::span<const Real> rho,
-                std::span<const Real> p, std::span<const Real> rhoM, std::span<Vec3> f) {
+                std::span<const Real> p, std::span<const Real> rhoM, std::span<Vec3> f, std::span<const Real> points) {
   const CubicSplineKernel kernel = kernelRef;  // a local copy stays in registers
   const Real twoEta = Real(2) * c.eta;
   forEachParticle(policy, x.size(), [&](Index i) {
@@ -19,6 +19,26 @@ void pairForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRe
     const Real pi = Pressure ? p[i] : Real(0), rhoi = rho[i];
     Real fpx[kLanes] = {}, fpy[kLanes] = {}, fpz[kLanes] = {};
     Real fvx[kLanes] = {}, fvy[kLanes] = {}, fvz[kLanes] = {};
+    if (!Pressure && !points.empty()) {
+      // x_j from the solves' points and u_j a group at a time (gatherRecords, gatherVec3), where
+      // the lanes read six values one by one: the same arithmetic.
+      alignas(32) Real ux[kLanes], uy[kLanes], uz[kLanes];
+      forEachNeighborRecord(
+          neighbors, points, i, xi, [&](const Index* js) { gatherVec3(u, js, ux, uy, uz); },
+          [&](int t, Index j, const Vec3& x_ij, Real, Real w) {
+            const Real r2 = squaredNorm(x_ij);
+            const Real g = kernel.gradFactor(std::sqrt(r2));
+            // Eq. 14 as below.
+            const Real un = std::min(dot(ui - Vec3(ux[t], uy[t], uz[t]), x_ij), Real(0));
+            const Real Pi = -twoEta / (rhoi + rho[j]) * un / (r2 + c.epsH2);
+            const Real sv = -w * g * (rhoM[j] * c.V0) * Pi;
+            fvx[t] += sv * x_ij.x;
+            fvy[t] += sv * x_ij.y;
+            fvz[t] += sv * x_ij.z;
+          });
+      f[i] = laneSum(fvx, fvy, fvz) * rhoi;
+      return;
+    }
     forEachNeighborLane(neighbors, i, [&](int t, Index j, Real w) {
       const Vec3 x_ij = xi - x[j];
       const Real r2 = squaredNorm(x_ij);
@@ -52,11 +72,11 @@ void pairForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRe
 void computePairForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const PairForceParams& c,
                        const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Vec3> u,
                        std::span<const Real> rho, std::span<const Real> p, std::span<const Real> rhoM,
-                       std::span<Vec3> f) {
+                       std::span<Vec3> f, std::span<const Real> points) {
   if (p.empty())
-    pairForces<false>(policy, kernel, c, neighbors, x, u, rho, p, rhoM, f);
+    pairForces<false>(policy, kernel, c, neighbors, x, u, rho, p, rhoM, f, points);
   else
-    pairForces<true>(policy, kernel, c, neighbors, x, u, rho, p, rhoM, f);
+    pairForces<true>(policy, kernel, c, neighbors, x, u, rho, p, rhoM, f, {});
 }
 
 }  // namespace mixsph
