@@ -5,16 +5,32 @@
 namespace mixsph {
 
 void computeDensityRatio(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, Real V0,
-                         const NeighborList& neighbors, ConstVec3ArrayView x, std::span<Real> ratio) {
+                         const NeighborList& neighbors, ConstVec3ArrayView x, std::span<Real> ratio,
+                         std::span<const Real> records) {
   const CubicSplineKernel kernel = kernelRef;  // a local copy stays in registers
   forEachParticle(policy, x.size(), [&](Index i) {
     const Vec3 xi = x[i];
     Real sum[kLanes] = {};
-    forEachNeighborLane(neighbors, i, [&](int t, Index j, Real w) {
-      const Real dx = xi.x - x.x[j], dy = xi.y - x.y[j], dz = xi.z - x.z[j];
+    auto add = [&](int t, Real dx, Real dy, Real dz, Real w) {
       sum[t] += w * kernel.W(std::sqrt(dx * dx + dy * dy + dz * dz));
-    });
+    };
+    if (!records.empty())
+      forEachNeighborRecord(
+          neighbors, records, i, xi, [](const Index*) {},
+          [&](int t, Index, const Vec3& x_ij, Real, Real w) { add(t, x_ij.x, x_ij.y, x_ij.z, w); });
+    else
+      forEachNeighborLane(neighbors, i,
+                          [&](int t, Index j, Real w) { add(t, xi.x - x.x[j], xi.y - x.y[j], xi.z - x.z[j], w); });
     ratio[i] = V0 * (kernel.W0() + laneSum(sum));
+  });
+}
+
+void writePositionRecords(const ExecutionPolicy& policy, ConstVec3ArrayView x, std::span<Real> records) {
+  forEachParticle(policy, x.size(), [&](Index i) {
+    Real* r = &records[std::size_t(i) * kRecordReals];
+    r[0] = x.x[i];
+    r[1] = x.y[i];
+    r[2] = x.z[i];
   });
 }
 
