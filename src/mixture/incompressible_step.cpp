@@ -73,10 +73,10 @@ double meanOver(const ExecutionPolicy& policy, BlockReduction<double>& sum, Inde
 // warm-started pressure left alone where a few particles are compressed decays by warm_start every step
 // (transport_small.json blew up at 0.48 s when the first evaluation could end the solve).
 // Where the first evaluation is within the tolerance already, that one update is taken and the
-// solve ends with its forces, without evaluating the divergence again: a relaxed Jacobi update
-// leaves a residual within the tolerance within it (the divergence solve, warm-started, ends so
-// in every part of transport.json's whole run, where the evaluation after its update only
-// confirmed it). Returns the evaluations of the forces.
+// solve ends with its forces, without evaluating the divergence again, which only confirmed it
+// (the warm-started divergence solve is within its tolerance at its first evaluation in every
+// part of transport_small.json's whole run; its parts and evaluations were the same either way).
+// Returns the evaluations of the forces.
 //
 // With `chebyshev` (rho > 0, and `before` the storage for the iterate before the last), the updates from the
 // kChebyshevFrom-th on are extrapolated from that iterate (Golub & Varga's Chebyshev semi-iteration, as Wang 2015
