@@ -105,26 +105,26 @@ int relaxedJacobi(const ExecutionPolicy& policy, BlockReduction<double>& sum, In
     evaluate(true);
     const bool within = meanOver(policy, sum, n, [&](Index i) { return std::max(Real(0), error(i)); }) <= tolerance;
     if ((it >= 2 && within) || it >= maxIterations) return it;
-    if (it == 1 && within) {
-      forEachParticle(policy, n, [&](Index i) { x[i] = update(i, error(i)); });
-      evaluate(false);
-      return 2;
-    }
     if (!extrapolate || it < kChebyshevFrom) {
       const bool keep = extrapolate && it == kChebyshevFrom - 1 && it + 1 < maxIterations;
       forEachParticle(policy, n, [&](Index i) {
         if (keep) chebyshev.before[i] = x[i];
         x[i] = update(i, error(i));
       });
-      continue;
+    } else {
+      w = it == kChebyshevFrom ? 2 / (2 - rho2) : 4 / (4 - rho2 * w);
+      const Real wk = Real(w);
+      forEachParticle(policy, n, [&](Index i) {
+        const Real current = x[i], before = chebyshev.before[i];
+        x[i] = std::max(Real(0), before + wk * (update(i, error(i)) - before));
+        chebyshev.before[i] = current;
+      });
     }
-    w = it == kChebyshevFrom ? 2 / (2 - rho2) : 4 / (4 - rho2 * w);
-    const Real wk = Real(w);
-    forEachParticle(policy, n, [&](Index i) {
-      const Real current = x[i], before = chebyshev.before[i];
-      x[i] = std::max(Real(0), before + wk * (update(i, error(i)) - before));
-      chebyshev.before[i] = current;
-    });
+    // The first evaluation, within the tolerance (above): its update's forces end the solve.
+    if (within) {
+      evaluate(false);
+      return it + 1;
+    }
   }
 }
 
@@ -192,14 +192,9 @@ struct MixtureSolver::SolveContext {
               /*fluidPoints=*/points} {}
 
   // f(pressure); with fluid = false the fluid's share is in f already (the divergence solve's
-  // first, from computeSolveDiagonal).
-  void force(bool fluid = true) const {
-    if (fluid) computePressureForce(solver.policy_, solver.kernel_, solver.neighbors_, points, walls.p, f);
-    solver.walls_->addForces(solver.policy_, solver.kernel_, walls, f);
-  }
-  // f(pressure), and the fluid's share of f(p2) into f2 from the same pairs.
-  void forceAnd(std::span<const Real> p2, std::span<Vec3> f2) const {
-    computePressureForces(solver.policy_, solver.kernel_, solver.neighbors_, points, walls.p, f, p2, f2);
+  // first, from computeSolveDiagonal). With p2, the fluid's share of f(p2) into f2 from the same pairs.
+  void force(bool fluid = true, std::span<const Real> p2 = {}, std::span<Vec3> f2 = {}) const {
+    if (fluid) computePressureForce(solver.policy_, solver.kernel_, solver.neighbors_, points, walls.p, f, p2, f2);
     solver.walls_->addForces(solver.policy_, solver.kernel_, walls, f);
   }
   void divergence() const {
@@ -305,7 +300,7 @@ void MixtureSolver::prepareSolves() {
   ++pressureReport_.parts;
 }
 
-void MixtureSolver::solveDivergence() {
+bool MixtureSolver::solveDivergence() {
   const IncompressibleParams& ip = params_.incompressible;
   const Real dt = Real(dt_), omega = Real(ip.relaxation), band = Real(ip.releaseExpansion);
   const auto u = store_.get(fields_.u);
@@ -322,20 +317,18 @@ void MixtureSolver::solveDivergence() {
   // solve ends with an evaluation of the forces alone, v is free until the density solve, and
   // that pass sums the fluid's share of the density solve's first force (its warm start p,
   // prepareSolves) into it too.
-  bool first = true;
+  bool first = true, held = false;
   const auto p = std::as_const(store_).get(fields_.p);
-  densityForceHeld_ = false;
   // div_i dt, the compression the velocities would bring in a step, where the solve acts.
   const int it = relaxedJacobi(
       policy_, errorSum_, n, ip.maxIterations, ip.divergenceTolerance, q,
       [&](bool measure) {
-        if (!measure && !first) {
-          c.forceAnd(p, v);
-          densityForceHeld_ = true;
+        if (!measure) {  // the last evaluation, of the forces alone
+          c.force(true, p, v);
+          held = true;
           return;
         }
         c.force(!std::exchange(first, false));
-        if (!measure) return;
         forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + f[i] * b(i); });
         c.divergence();
       },
@@ -350,7 +343,7 @@ void MixtureSolver::solveDivergence() {
     const auto fv = store_.get(fields_.fv);
     const Real invDt = Real(1) / dt;
     forEachParticle(policy_, n, [&](Index i) { fv[i] = f[i] * invDt; });
-    return;
+    return held;
   }
   const Index K = phases_.count();
   const std::span<const Real> rhoK = phases_.restDensities();
@@ -360,6 +353,7 @@ void MixtureSolver::solveDivergence() {
     for (Index k = 0; k < K; ++k) w[k] += f[i] / rhoK[k];
     u[i] += f[i] * b(i);
   });
+  return held;
 }
 
 void MixtureSolver::warmStartDivergence() {
@@ -413,7 +407,7 @@ void MixtureSolver::computeViscousForces() {
   }
 }
 
-void MixtureSolver::solveDensity() {
+void MixtureSolver::solveDensity(bool held) {
   const IncompressibleParams& ip = params_.incompressible;
   const Real dt = Real(dt_), omega = Real(ip.relaxation), band = Real(ip.releaseExpansion);
   const Vec3 g(params_.gravity);
@@ -428,9 +422,8 @@ void MixtureSolver::solveDensity() {
   const auto div = c.div;
   const Index n = c.n;
   const Real invDt2 = Real(1) / (dt * dt);
-  // p holds its warm start (prepareSolves); v the fluid's share of its force where the divergence
-  // solve's last pass summed it.
-  bool held = std::exchange(densityForceHeld_, false);
+  // p holds its warm start (prepareSolves); with `held`, v the fluid's share of its force, which
+  // the divergence solve's last pass summed.
   // rho / rho_m after the step, as far as it exceeds 1.
   const int it = relaxedJacobi(
       policy_, errorSum_, n, ip.maxIterations, ip.densityTolerance, p,

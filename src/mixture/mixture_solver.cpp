@@ -131,9 +131,9 @@ StageTimes MixtureSolver::advance() {
     computeDensityAndPressure();  // 2-3. Eq. 11, 12 (DFSPH: Eq. 11, then its two solves)
     if (incompressible) {
       prepareSolves();
-      if (params_.incompressible.divergenceSolve) solveDivergence();
+      const bool held = params_.incompressible.divergenceSolve && solveDivergence();
       computeViscousForces();
-      solveDensity();
+      solveDensity(held);
     }
   }
   {

@@ -182,10 +182,13 @@ class MixtureSolver {
   void addIncompressibleFields();
   void prepareSolves();         // b_i, G_i, c_i, A_i at the new positions, q's and p's warm starts
   void warmStartDivergence();   // q from the part before, where the divergence solve acts
-  void solveDivergence();       // the velocities divergence-free
+  // The velocities divergence-free; returns whether v holds the fluid's share of the density
+  // solve's first force (its last pass, of the forces alone, summed it too).
+  bool solveDivergence();
   double viscousStepBound() const;  // the explicit viscosity's largest stable step (s)
   void computeViscousForces();  // Eq. 14 and the walls' friction (dynamic: into u_k; equilibrium: fv)
-  void solveDensity();          // the pressure that keeps the density at the rest density
+  // The pressure that keeps the density at the rest density; held: as solveDivergence returned.
+  void solveDensity(bool held);
   struct SolveContext;
   InverseDensity inverseDensity() const;  // b_i of the solves
   double jacobiFloor_ = 0;  // A_i's floor per unit b_i: half of a full neighbourhood's
@@ -219,8 +222,6 @@ class MixtureSolver {
   Index initialCount_ = 0, removed_ = 0, emitted_ = 0, sunk_ = 0;
   std::vector<std::unique_ptr<PhaseControl>> controls_;
   bool heldLast_ = false;
-  // DFSPH: the fluid's share of the density solve's first force is in v (solveDivergence).
-  bool densityForceHeld_ = false;
   double controlMs_ = 0;  // of the current step
   std::vector<Emitter> emitters_;
   std::vector<Box> sinks_;

@@ -82,12 +82,9 @@ void computeSolveDiagonal(const ExecutionPolicy& policy, const CubicSplineKernel
   q.empty() ? with(std::false_type{}) : with(std::true_type{});
 }
 
-namespace {
-
-// f(p) into f and, with p2 not empty, f(p2) into f2, from the same pairs.
-void pressureForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, const NeighborList& neighbors,
-                    std::span<const Real> points, std::span<const Real> p, std::span<Vec3> f, std::span<const Real> p2,
-                    std::span<Vec3> f2) {
+void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef,
+                          const NeighborList& neighbors, std::span<const Real> points, std::span<const Real> p,
+                          std::span<Vec3> f, std::span<const Real> p2, std::span<Vec3> f2) {
   const CubicSplineKernel kernel = kernelRef;
   auto with = [&](auto two) {
     constexpr bool T2 = decltype(two)::value;
@@ -114,19 +111,6 @@ void pressureForces(const ExecutionPolicy& policy, const CubicSplineKernel& kern
     });
   };
   p2.empty() ? with(std::false_type{}) : with(std::true_type{});
-}
-
-}  // namespace
-
-void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const NeighborList& neighbors,
-                          std::span<const Real> points, std::span<const Real> p, std::span<Vec3> f) {
-  pressureForces(policy, kernel, neighbors, points, p, f, {}, {});
-}
-
-void computePressureForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel,
-                           const NeighborList& neighbors, std::span<const Real> points, std::span<const Real> p,
-                           std::span<Vec3> f, std::span<const Real> p2, std::span<Vec3> f2) {
-  pressureForces(policy, kernel, neighbors, points, p, f, p2, f2);
 }
 
 void computeVelocityDivergence(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, Real V0,

@@ -61,16 +61,13 @@ void computeSolveDiagonal(const ExecutionPolicy& policy, const CubicSplineKernel
                           std::span<const Vec3> wallGrad, std::span<Real> diagonal, std::span<const Real> q = {},
                           std::span<Vec3> f = {});
 
-// The fluid's share of f_i(p) (Eq. 13 without the walls).
+// The fluid's share of f_i(p) (Eq. 13 without the walls). With p2 (not empty) the fluid's share of
+// f_i(p2) into f2 as well, from the same pairs and each summed as alone: the divergence solve's
+// last force and the density solve's first, of its warm start (the positions do not change
+// between the two solves).
 void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const NeighborList& neighbors,
-                          std::span<const Real> points, std::span<const Real> p, std::span<Vec3> f);
-
-// The fluid's shares of f_i(p) and f_i(p2) from the same pairs, each summed as
-// computePressureForce sums it: the divergence solve's last force and the density solve's first,
-// of its warm start (the positions do not change between the two solves).
-void computePressureForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel,
-                           const NeighborList& neighbors, std::span<const Real> points, std::span<const Real> p,
-                           std::span<Vec3> f, std::span<const Real> p2, std::span<Vec3> f2);
+                          std::span<const Real> points, std::span<const Real> p, std::span<Vec3> f,
+                          std::span<const Real> p2 = {}, std::span<Vec3> f2 = {});
 
 // div_i of the velocities v, fluid and walls: the walls' share is v_i . G_i - c_i with
 // c_i = sum_b V_b v_b . grad W_ib (BoundaryModel::velocityGradients; empty where no wall moves).
