@@ -25,15 +25,6 @@ void computeDensityRatio(const ExecutionPolicy& policy, const CubicSplineKernel&
   });
 }
 
-void writePositionRecords(const ExecutionPolicy& policy, ConstVec3ArrayView x, std::span<Real> records) {
-  forEachParticle(policy, x.size(), [&](Index i) {
-    Real* r = &records[std::size_t(i) * kRecordReals];
-    r[0] = x.x[i];
-    r[1] = x.y[i];
-    r[2] = x.z[i];
-  });
-}
-
 void computePressure(const ExecutionPolicy& policy, Real kappa, std::span<const Real> rhoM, std::span<Real> rho,
                      std::span<Real> p) {
   forEachParticle(policy, Index(rho.size()), [&](Index i) {

@@ -14,16 +14,12 @@ namespace mixsph {
 // Eq. 11, rho_i = m_i sum_j W_ij with m_i = rho_m,i V0, written as the ratio
 // rho_i / rho_m,i = V0 (W(0) + sum_{j != i} W_ij) so that it does not depend on the masses
 // of the neighbours (the number-density form of Solenthaler & Pajarola 2008).
-// With `records` (not empty: x_i in the first three of every kRecordReals, writePositionRecords)
-// the neighbours' positions are read from them, one 16-byte load per neighbour where the lanes
-// read three values one by one: the same arithmetic.
+// With `records` (not empty: x_i in the first three of every kRecordReals, writeRecords) the
+// neighbours' positions are read from them, one 16-byte load per neighbour where the lanes read
+// three values one by one: the same arithmetic.
 void computeDensityRatio(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, Real V0,
                          const NeighborList& neighbors, ConstVec3ArrayView x, std::span<Real> ratio,
                          std::span<const Real> records = {});
-
-// x_i into the first three Reals of particle i's record (kRecordReals per particle); the fourth
-// is left as it is.
-void writePositionRecords(const ExecutionPolicy& policy, ConstVec3ArrayView x, std::span<Real> records);
 
 // Eq. 12 with exponent 7, clamped at zero: p_i = max(0, kappa rho_m,i (ratio^7 - 1)).
 // `rho` holds the ratio on entry and the density rho_i = ratio rho_m,i on return. (The

@@ -343,10 +343,11 @@ void MixtureSolver::computeDensityAndPressure() {
   const auto x = std::as_const(store_).get(fields_.x);
   const auto rho = store_.get(fields_.rho);
   const Real V0 = Real(params_.restVolume());
-  // The positions as records in the solves' points or the transport's (scratch until then).
+  // The positions as records in the solves' points or the transport's (scratch until then; their
+  // fourth values are written where they are read, prepareSolves and prepareTransport).
   const FieldId<Real> records = fields_.points.valid() ? fields_.points : fields_.fluxPoints;
   std::span<Real> r = store_.getIfAdded(records);
-  if (!r.empty()) writePositionRecords(policy_, x, r);
+  if (!r.empty()) writeRecords(policy_, x, r, [](Index) { return Real(0); });
   computeDensityRatio(policy_, kernel_, V0, neighbors_, x, rho, r);
   walls_->addDensity(policy_, kernel_, x, rho);
   if (params_.pressure == PressureSolver::Dfsph) {

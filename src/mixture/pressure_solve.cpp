@@ -31,13 +31,7 @@ inline void forEachNeighborPoint(const NeighborList& neighbors, std::span<const 
 
 void writeSolvePoints(const ExecutionPolicy& policy, Real V0, ConstVec3ArrayView x, std::span<const Real> rho,
                       std::span<const Real> rhoM, std::span<Real> points) {
-  forEachParticle(policy, x.size(), [&](Index i) {
-    Real* r = &points[std::size_t(i) * kSolvePointReals];
-    r[0] = x.x[i];
-    r[1] = x.y[i];
-    r[2] = x.z[i];
-    r[3] = V0 * rhoM[i] / rho[i];
-  });
+  writeRecords(policy, x, points, [&](Index i) { return V0 * rhoM[i] / rho[i]; });
 }
 
 void computeSolveDiagonal(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, Real V0,

@@ -17,6 +17,7 @@
 
 #include "core/parallel.hpp"
 #include "core/vec3.hpp"
+#include "core/vec3_array.hpp"
 #include "neighbors/neighbor_list.hpp"
 
 #if defined(__AVX__)
@@ -210,6 +211,19 @@ inline void transposeLanes(Load&& load, float* a, float* b, float* c, float* d) 
 // (with them in the solves' two pair loops, transport.json's first 0.2 s under DFSPH took 1.44
 // times as long).
 inline constexpr Index kRecordReals = 4;
+
+// Every particle's record from its position x_i and fourth(i).
+template <class Fourth>
+void writeRecords(const ExecutionPolicy& policy, ConstVec3ArrayView x, std::span<Real> records, Fourth&& fourth) {
+  forEachParticle(policy, x.size(), [&](Index i) {
+    Real* r = &records[std::size_t(i) * kRecordReals];
+    r[0] = x.x[i];
+    r[1] = x.y[i];
+    r[2] = x.z[i];
+    r[3] = fourth(i);
+  });
+}
+
 template <class R>
 inline void gatherRecords(const R* records, const Index* js, R (&a)[kLanes], R (&b)[kLanes], R (&c)[kLanes],
                           R (&d)[kLanes]) {

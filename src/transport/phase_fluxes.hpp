@@ -42,13 +42,7 @@ struct TransportInputs {
 // The records of TransportInputs::points from x and alpha (two phases).
 inline void writeFluxPoints(const ExecutionPolicy& policy, ConstVec3ArrayView x, std::span<const Real> alpha,
                             std::span<Real> points) {
-  forEachParticle(policy, x.size(), [&](Index i) {
-    Real* r = &points[std::size_t(i) * kRecordReals];
-    r[0] = x.x[i];
-    r[1] = x.y[i];
-    r[2] = x.z[i];
-    r[3] = alpha[std::size_t(i) * 2];
-  });
+  writeRecords(policy, x, points, [&](Index i) { return alpha[std::size_t(i) * 2]; });
 }
 
 // What a pair's fluxes share across phases: grad W_ij and the diffusion factor
