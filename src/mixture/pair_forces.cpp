@@ -28,7 +28,8 @@ void pairForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRe
           [&](int t, Index j, const Vec3& x_ij, Real, Real w) {
             const Real r2 = squaredNorm(x_ij);
             const Real g = kernel.gradFactor(std::sqrt(r2));
-            // Eq. 14 as below.
+            // Eq. 14 as below (written out in both loops: shared through a small functor it left
+            // WCSPH's loop below unvectorised, its forces 2.4 times as long).
             const Real un = std::min(dot(ui - Vec3(ux[t], uy[t], uz[t]), x_ij), Real(0));
             const Real Pi = -twoEta / (rhoi + rho[j]) * un / (r2 + c.epsH2);
             const Real sv = -w * g * (rhoM[j] * c.V0) * Pi;
