@@ -18,8 +18,9 @@ constexpr std::uint8_t kUpdated = 1;
 
 // Adds dt sum_j (lambda_ij - lambda_ij of the previous round) T_ij to particle i's prediction;
 // returns whether a fraction is negative. The fluxes T_ij are read from `kept` (Keep) or
-// evaluated again. lambda_ij changed only where i or j was updated this round: if i was not,
-// the groups of neighbours none of which was are skipped.
+// evaluated again (with two phases from the transport's records, as the prediction's). lambda_ij
+// changed only where i or j was updated this round: if i was not, the groups of neighbours none
+// of which was are skipped.
 template <Index KC, bool Keep>
 bool correctPrediction(const TransportInputs& in, const CubicSplineKernel& kernel, Index i, const Real* lambda,
                        const Real* before, const std::uint8_t* updated, const LambdaCorrection::KeptFlux* kept,
@@ -32,6 +33,8 @@ bool correctPrediction(const TransportInputs& in, const CubicSplineKernel& kerne
   const bool self = (updated[i] & kUpdated) != 0;
   const unsigned own = updated[i] >> 1;
   Real acc[KC ? KC - 1 : kMaxPhases][kLanes] = {};
+  const bool records = KC == 2 && !in.points.empty();
+  const TwoPhaseFluxes fluxes(in, kernel, i);
   forEachNeighborGroup(*in.neighbors, i, [&](const Index* js, int m, Index first) {
     if (!self) {
       unsigned any = 0;
@@ -41,15 +44,27 @@ bool correctPrediction(const TransportInputs& in, const CubicSplineKernel& kerne
       }
       if (!any) return;
     }
+    // lambda_ij - lambda_ij of the previous round, for lane t (0 on the padding).
+    auto change = [&](int t) {
+      return (t < m ? Real(1) : Real(0)) * (pairMin(li, lambda[js[t]]) - pairMin(bi, before[js[t]]));
+    };
+    if constexpr (KC == 2 && !Keep) {
+      if (records) {
+        // pairFlux with x_j and alpha_0,j from the records and the drifts a group at a time
+        // (FluxGroup): the same arithmetic.
+        const FluxGroup g(in, js);
+        for (int t = 0; t < kLanes; ++t) acc[0][t] += change(t) * fluxes.of(g, t);
+        return;
+      }
+    }
     for (int t = 0; t < kLanes; ++t) {
       const Index j = js[t];
-      const Real change = (t < m ? Real(1) : Real(0)) * (pairMin(li, lambda[j]) - pairMin(bi, before[j]));
       if constexpr (Keep) {
         const std::size_t slot = std::size_t(first) + std::size_t(t);
-        for (Index k = 0; k < D; ++k) acc[k][t] += change * Real(kept[slot * D + k]);
+        for (Index k = 0; k < D; ++k) acc[k][t] += change(t) * Real(kept[slot * D + k]);
       } else {
         const FluxGeometry geo = fluxGeometry(kernel, twoCdV0, epsH2, xi - in.x[j]);
-        for (Index k = 0; k < D; ++k) acc[k][t] += change * pairFlux(terms, geo, i, j, k);
+        for (Index k = 0; k < D; ++k) acc[k][t] += change(t) * pairFlux(terms, geo, i, j, k);
       }
     }
   });
