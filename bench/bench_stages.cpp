@@ -110,21 +110,6 @@ void BM_Density(benchmark::State& state) {
   report(state, s.particleCount());
 }
 
-void BM_PairForces(benchmark::State& state) {
-  MixtureSolver& s = block(Index(state.range(0)));
-  const FieldStore& st = s.store();
-  const FluidFields& f = s.fields();
-  std::vector<Vec3> force(s.particleCount());
-  const Real h = s.kernel().supportRadius();
-  const PairForceParams c{Real(0.02), Real(0.01) * h * h, Real(s.params().restVolume())};
-  for (auto _ : state)
-    computePairForces(s.policy(), s.kernel(), c, s.neighbors(), st.get(f.x), st.get(f.u), st.get(f.rho), st.get(f.p),
-                      st.get(f.rhoM), force);
-  report(state, s.particleCount());
-}
-
-// The two pair loops that DFSPH's solves evaluate once each per iteration, on the block's
-// pressures and velocities: the pressure force and the divergence of the predicted velocities.
 std::vector<Real> solvePoints(const MixtureSolver& s) {
   const FieldStore& st = s.store();
   const FluidFields& f = s.fields();
@@ -133,6 +118,23 @@ std::vector<Real> solvePoints(const MixtureSolver& s) {
   return points;
 }
 
+void BM_PairForces(benchmark::State& state) {
+  MixtureSolver& s = block(Index(state.range(0)));
+  const FieldStore& st = s.store();
+  const FluidFields& f = s.fields();
+  std::vector<Vec3> force(s.particleCount());
+  const Real h = s.kernel().supportRadius();
+  const PairForceParams c{Real(0.02), Real(0.01) * h * h, Real(s.params().restVolume())};
+  // The records of x_j and V_j, as the solver passes them (the transport's with WCSPH).
+  const std::vector<Real> records = solvePoints(s);
+  for (auto _ : state)
+    computePairForces(s.policy(), s.kernel(), c, s.neighbors(), st.get(f.x), st.get(f.u), st.get(f.rho), st.get(f.p),
+                      st.get(f.rhoM), force, records);
+  report(state, s.particleCount());
+}
+
+// The two pair loops that DFSPH's solves evaluate once each per iteration, on the block's
+// pressures and velocities: the pressure force and the divergence of the predicted velocities.
 void BM_SolvePressureForce(benchmark::State& state) {
   MixtureSolver& s = block(Index(state.range(0)));
   const std::vector<Real> points = solvePoints(s);

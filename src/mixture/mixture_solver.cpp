@@ -344,7 +344,8 @@ void MixtureSolver::computeDensityAndPressure() {
   const auto rho = store_.get(fields_.rho);
   const Real V0 = Real(params_.restVolume());
   // The positions as records in the solves' points or the transport's (scratch until then; their
-  // fourth values are written where they are read, prepareSolves and prepareTransport).
+  // fourth values are written where they are read: prepareSolves, below for WCSPH's pair forces,
+  // and prepareTransport).
   const FieldId<Real> records = fields_.points.valid() ? fields_.points : fields_.fluxPoints;
   std::span<Real> r = store_.getIfAdded(records);
   if (!r.empty()) writeRecords(policy_, x, r, [](Index) { return Real(0); });
@@ -356,8 +357,12 @@ void MixtureSolver::computeDensityAndPressure() {
     forEachParticle(policy_, store_.size(), [&](Index i) { rho[i] *= rhoM[i]; });
     return;
   }
-  computePressure(policy_, Real(params_.resolvedStiffness()), std::as_const(store_).get(fields_.rhoM), rho,
-                  store_.get(fields_.p));
+  const auto rhoM = std::as_const(store_).get(fields_.rhoM);
+  computePressure(policy_, Real(params_.resolvedStiffness()), rhoM, rho, store_.get(fields_.p));
+  // The pair forces read V_j from the records' fourth values (computePairForces).
+  if (!r.empty())
+    forEachParticle(policy_, store_.size(),
+                    [&](Index i) { r[std::size_t(i) * kRecordReals + 3] = rhoM[i] * V0 / rho[i]; });
 }
 
 void MixtureSolver::computeForces(std::span<Vec3> f, bool pressure) {
@@ -368,8 +373,9 @@ void MixtureSolver::computeForces(std::span<Vec3> f, bool pressure) {
   // the next solve's warm start).
   const std::span<const Real> p = pressure ? s.get(fields_.p) : std::span<const Real>{};
   PairForceParams c{Real(params_.viscosity), epsH2, Real(params_.restVolume())};
-  // Without pressure (DFSPH's viscous force) the solves' points hold the positions.
-  const std::span<const Real> points = pressure ? std::span<const Real>{} : s.getIfAdded(fields_.points);
+  // The records of the positions and volumes: the solves' points (DFSPH's viscous force) or,
+  // with WCSPH, the transport's, which the density wrote (computeDensityAndPressure).
+  const std::span<const Real> points = s.getIfAdded(pressure ? fields_.fluxPoints : fields_.points);
   computePairForces(policy_, kernel_, c, neighbors_, s.get(fields_.x), s.get(fields_.u), s.get(fields_.rho), p,
                     s.get(fields_.rhoM), f, points);
   BoundaryModel::ForceInputs in{s.get(fields_.x),

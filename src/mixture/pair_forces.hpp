@@ -22,8 +22,9 @@ struct PairForceParams {
 // Eq. 14, F^v_i = - sum_j m_i m_j Pi_ij grad W_ij with
 // Pi_ij = - 2 eta / (rho_i + rho_j) min(0, u_ij . x_ij) / (x_ij . x_ij + eps h^2)
 // (Becker & Teschner 2007). Writes f_i = (F^p_i + F^v_i) / V_i, with V_j = V0 rho_m,j / rho_j.
-// An empty p: the viscous force alone (DFSPH's, whose solves find the pressure), then with
-// `points` (not empty) the positions read from the solves' points (mixture/pressure_solve.hpp).
+// An empty p: the viscous force alone (DFSPH's, whose solves find the pressure). With `points`
+// (not empty) x_j and V_j are read from those records (kRecordReals per particle: x_j and V_j
+// as rho_m,j V0 / rho_j; the solves' points, or the transport's with WCSPH).
 void computePairForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const PairForceParams& c,
                        const NeighborList& neighbors, ConstVec3ArrayView x, std::span<const Vec3> u,
                        std::span<const Real> rho, std::span<const Real> p, std::span<const Real> rhoM,
