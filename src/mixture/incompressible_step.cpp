@@ -280,7 +280,6 @@ void MixtureSolver::prepareSolves() {
   walls_->velocityGradients(policy_, kernel_, s.get(fields_.x), store_.get(fields_.wallGrad),
                             store_.getIfAdded(fields_.wallFlux));
   const Real V0 = Real(params_.restVolume());
-  writeSolvePoints(policy_, V0, s.get(fields_.x), rho, s.get(fields_.rhoM), store_.get(fields_.points));
   // The divergence solve's warm start, whose force the diagonal's pass sums too.
   const bool divergence = params_.incompressible.divergenceSolve;
   if (divergence) warmStartDivergence();

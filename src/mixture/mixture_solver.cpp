@@ -12,6 +12,7 @@
 #include "mixture/density_pressure.hpp"
 #include "mixture/pair_forces.hpp"
 #include "mixture/phase_velocities.hpp"
+#include "mixture/pressure_solve.hpp"
 
 namespace mixsph {
 
@@ -342,27 +343,22 @@ void MixtureSolver::emitFluid() {
 void MixtureSolver::computeDensityAndPressure() {
   const auto x = std::as_const(store_).get(fields_.x);
   const auto rho = store_.get(fields_.rho);
+  const auto rhoM = std::as_const(store_).get(fields_.rhoM);
   const Real V0 = Real(params_.restVolume());
-  // The positions as records in the solves' points or the transport's (scratch until then; their
-  // fourth values are written where they are read: prepareSolves, below for WCSPH's pair forces,
-  // and prepareTransport).
+  // The positions as records in the solves' points or the transport's (scratch until then): the
+  // density's pairs read them, and with the density their fourth values become V_i (below).
   const FieldId<Real> records = fields_.points.valid() ? fields_.points : fields_.fluxPoints;
   std::span<Real> r = store_.getIfAdded(records);
   if (!r.empty()) writeRecords(policy_, x, r, [](Index) { return Real(0); });
   computeDensityRatio(policy_, kernel_, V0, neighbors_, x, rho, r);
   walls_->addDensity(policy_, kernel_, x, rho);
-  if (params_.pressure == PressureSolver::Dfsph) {
-    // The solves find the pressure (solveDensity writes p).
-    const auto rhoM = std::as_const(store_).get(fields_.rhoM);
+  if (params_.pressure == PressureSolver::Dfsph)  // the solves find the pressure (solveDensity writes p)
     forEachParticle(policy_, store_.size(), [&](Index i) { rho[i] *= rhoM[i]; });
-    return;
-  }
-  const auto rhoM = std::as_const(store_).get(fields_.rhoM);
-  computePressure(policy_, Real(params_.resolvedStiffness()), rhoM, rho, store_.get(fields_.p));
-  // The pair forces read V_j from the records' fourth values (computePairForces).
-  if (!r.empty())
-    forEachParticle(policy_, store_.size(),
-                    [&](Index i) { r[std::size_t(i) * kRecordReals + 3] = rhoM[i] * V0 / rho[i]; });
+  else
+    computePressure(policy_, Real(params_.resolvedStiffness()), rhoM, rho, store_.get(fields_.p));
+  // x_i and V_i = V0 rho_m,i / rho_i for the pair loops until the transport, which writes its own
+  // fourth values (prepareTransport): DFSPH's solves and viscous force, WCSPH's pair forces.
+  if (!r.empty()) writeSolvePoints(policy_, V0, x, rho, rhoM, r);
 }
 
 void MixtureSolver::computeForces(std::span<Vec3> f, bool pressure) {

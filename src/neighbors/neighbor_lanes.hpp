@@ -255,8 +255,8 @@ inline void gatherVec3(std::span<const Vec3> v, const Index* js, R (&a)[kLanes],
     const std::size_t last = v.size() - 1;
 #if defined(__AVX2__)
     // One test for the group: whether any lane holds the last vector (indices are below 2^31).
-    // A compare and a branch in every lane made the transport's prediction 1.2 times as slow
-    // (mixsph_bench_stages' TransportNone at 65.6K: 2.08 against 1.74 ms).
+    // A compare and a branch in every lane made the transport's prediction 1.17 times as slow
+    // (mixsph_bench_stages' TransportNone at 65.6K: 2.15 and 2.16 against 1.83 and 1.84 ms).
     const __m256i group = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(js));
     if (_mm256_movemask_epi8(_mm256_cmpgt_epi32(_mm256_set1_epi32(int(last)), group)) == -1) {
       detail::transposeLanes([&](int t) { return _mm_loadu_ps(base + 3 * std::size_t(js[t])); }, a, b, c, nullptr);

@@ -33,7 +33,7 @@ bool correctPrediction(const TransportInputs& in, const CubicSplineKernel& kerne
   const bool self = (updated[i] & kUpdated) != 0;
   const unsigned own = updated[i] >> 1;
   Real acc[KC ? KC - 1 : kMaxPhases][kLanes] = {};
-  const bool records = KC == 2 && !in.points.empty();
+  const bool records = KC == 2 && !Keep && !in.points.empty();
   const TwoPhaseFluxes fluxes(in, kernel, i);
   forEachNeighborGroup(*in.neighbors, i, [&](const Index* js, int m, Index first) {
     if (!self) {

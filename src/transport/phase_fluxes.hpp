@@ -138,8 +138,8 @@ struct TwoPhaseFluxes {
 // fn(t, j, T_ij, w) for every lane of every group of i's neighbours, two phases, from the
 // records (FluxGroup), w as forEachNeighborLane's. The lambda correction's rounds read their
 // groups so too (FluxGroup, TwoPhaseFluxes::of): at first as slow as the lanes' reads (1.78
-// against 1.65 ms per step over transport.json's first 0.6 s), faster once gatherVec3 tested a
-// group at a time (4.61 and 4.73 against 4.89 ms of transport per step in the splash).
+// against 1.65 ms per step over transport.json's first 0.6 s); since gatherVec3 tests a group at
+// once, faster (transport 4.61 and 4.73 against 4.89 ms per step in the splash, in turn).
 template <class Fn>
 inline void forEachTwoPhaseFlux(const TransportInputs& in, const CubicSplineKernel& kernel, Index i, Fn&& fn) {
   const TwoPhaseFluxes fluxes(in, kernel, i);
