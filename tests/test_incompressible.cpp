@@ -76,12 +76,12 @@ struct DamBreak {
   double densityEvaluationsPerPart = 0;
 };
 
-// transport_small.json's first `end` seconds under DFSPH with a largest step of 2 ms: the mean
+// transport_small.json's first `end` seconds under DFSPH with a largest step of 2 ms (or `step`): the mean
 // compression, mean max(0, rho / rho_m - 1) over the particles and the steps, and the largest
 // volume error of a phase.
-DamBreak runDamBreak(double end, ExecutionPolicy policy = {}, const std::string& extra = "") {
-  std::vector<std::string> overrides{"model.pressure=dfsph", "time.cfl=null", "time.step=0.002",
-                                     "time.end=" + std::to_string(end)};
+DamBreak runDamBreak(double end, ExecutionPolicy policy = {}, const std::string& extra = "",
+                     const std::string& step = "time.step=0.002") {
+  std::vector<std::string> overrides{"model.pressure=dfsph", "time.cfl=null", step, "time.end=" + std::to_string(end)};
   if (!extra.empty()) overrides.push_back(extra);
   Simulation sim(test::sceneFile("scenes/transport_small.json", overrides), "transport_small", policy);
   MixtureSolver& s = sim.solver();
@@ -137,6 +137,26 @@ TEST(Incompressible, TheChebyshevSemiIterationHalvesTheEvaluationsOfTheCollapse)
   EXPECT_LT(chebyshev.densityEvaluationsPerPart, 0.6 * jacobi.densityEvaluationsPerPart);
   EXPECT_LT(chebyshev.meanCompression, 1.1 * jacobi.meanCompression);
   EXPECT_LT(chebyshev.maxVolumeError, 1e-4);
+}
+
+// A step of a frame (40 ms) with parts of at most 2 ms: the parts end on the step once a frame
+// instead of every 2 ms, so each is nearly as long as the velocities allow (transport_small.json's
+// collapse, its first 0.2 s).
+TEST(Incompressible, AFramesStepTakesPartsNoLongerThanMaxPartAndFewerOfThem) {
+  const std::string frame = "model.incompressible.max_part=0.002";
+  Simulation sim(test::sceneFile("scenes/transport_small.json",
+                                 {"model.pressure=dfsph", "time.cfl=null", "time.step=0.04", frame, "time.end=0.2"}),
+                 "transport_small");
+  sim.solver().step();
+  // At rest the velocities allow the whole step: max_part alone divides it.
+  EXPECT_EQ(sim.solver().lastPressure().substeps, 20);
+  const DamBreak windows = runDamBreak(0.2);
+  const DamBreak frames = runDamBreak(0.2, {}, frame, "time.step=0.04");
+  RecordProperty("parts_in_2ms_steps", std::to_string(windows.parts));
+  RecordProperty("parts_in_40ms_steps", std::to_string(frames.parts));
+  EXPECT_LT(double(frames.parts), 0.95 * double(windows.parts));
+  EXPECT_LT(frames.meanCompression, 1e-3);
+  EXPECT_LT(frames.maxVolumeError, 1e-4);
 }
 
 TEST(Incompressible, TheRunIsTheSameWhateverTheThreadCount) {

@@ -266,7 +266,12 @@ int MixtureSolver::substepCount(double rest) const {
   // Explicit viscosity: the dynamic model takes it in sub-steps of its own (computeViscousForces);
   // the equilibrium model's parts keep within its bound.
   const double viscous = params_.model == MixtureModel::Dynamic ? 0 : 1 / viscousStepBound();
-  const double parts = std::ceil(rest * std::max(rate, viscous) * (1 - 1e-12));
+  // The longest part: the step itself, or max_part within a longer step. Parts end on the step, so
+  // a step of 2 ms in parts the velocities allow of 0.95 ms takes three of 0.67: over
+  // transport.json's whole run the parts were 0.81 of what the velocities allowed; within a step
+  // of a frame they are nearly as long (docs/performance.md).
+  const double longest = ip.maxPart > 0 ? 1 / ip.maxPart : 0;
+  const double parts = std::ceil(rest * std::max({rate, viscous, longest}) * (1 - 1e-12));
   return int(std::clamp(parts, 1.0, double(ip.maxSubsteps)));
 }
 

@@ -521,7 +521,9 @@ void MixtureSolver::checkHealth() const {
     msg << ", faster than the CFL limit of " << limit << " m/s (half the support radius per step)";
   else
     msg << " or a non-finite phase state";
-  msg << "; try a smaller time step (time.step or time.cfl)";
+  msg << (params_.pressure == PressureSolver::Dfsph
+              ? "; try shorter parts (model.incompressible.max_part, time.step or model.incompressible.cfl)"
+              : "; try a smaller time step (time.step or time.cfl)");
   throw BlowUpError(msg.str());
 }
 

@@ -41,6 +41,9 @@ struct IncompressibleParams {
   double cfl = 0.4;
   double driftCfl = 2.0;
   int maxSubsteps = 1000;
+  // The longest part (s), for steps longer than it (a frame's: the parts then end on the step
+  // only once a frame); 0: the scene's step.
+  double maxPart = 0;
 };
 
 // How walls act on the fluid (SPEC section 4): boundary particles whose pressure is

@@ -192,7 +192,14 @@ Object<Scene> buildSceneSchema() {
                .max = 4,
                .minExclusive = true})
       .integer("max_substeps", &IncompressibleParams::maxSubsteps,
-               {.doc = "Parts of a step at most.", .min = 1, .max = 1000000});
+               {.doc = "Parts of a step at most.", .min = 1, .max = 1000000})
+      .number("max_part", &IncompressibleParams::maxPart,
+              {.unit = "s",
+               .doc = "The longest part (0: the scene's step). The parts of a step end on the step, each as "
+                      "long as the others, so a step a few parts long takes parts shorter than the velocities "
+                      "allow: with time.step a frame's and max_part the longest part wanted (such as 0.002), "
+                      "they are nearly as long as allowed.",
+               .min = 0});
 
   Object<SolverParams> model("the mixture model and its numerics");
   model
