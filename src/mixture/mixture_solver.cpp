@@ -517,13 +517,15 @@ void MixtureSolver::checkHealth() const {
   msg << "the simulation blew up at step " << steps_ << " (t = " << time() << " s): particle "
       << store_.get(fields_.id)[bad] << " at (" << x[bad].x << ", " << x[bad].y << ", " << x[bad].z
       << ") has velocity (" << u[bad].x << ", " << u[bad].y << ", " << u[bad].z << ") m/s";
+  // DFSPH takes its steps in parts (substepCount), and the limit is per part.
+  const bool parts = params_.pressure == PressureSolver::Dfsph;
   if (isFinite(u[bad]) && isFinite(x[bad]))
-    msg << ", faster than the CFL limit of " << limit << " m/s (half the support radius per step)";
+    msg << ", faster than the CFL limit of " << limit << " m/s (half the support radius per "
+        << (parts ? "part" : "step") << ")";
   else
     msg << " or a non-finite phase state";
-  msg << (params_.pressure == PressureSolver::Dfsph
-              ? "; try shorter parts (model.incompressible.max_part, time.step or model.incompressible.cfl)"
-              : "; try a smaller time step (time.step or time.cfl)");
+  msg << (parts ? "; try shorter parts (model.incompressible.max_part, time.step or model.incompressible.cfl)"
+                : "; try a smaller time step (time.step or time.cfl)");
   throw BlowUpError(msg.str());
 }
 
