@@ -4,10 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
 #include <sstream>
 #include <string>
 
+#include "boundaries/particle_walls.hpp"
+#include "boundaries/wall_sampling.hpp"
 #include "experiments/walls.hpp"
+#include "neighbors/cell_sort.hpp"
 
 using namespace mixsph;
 
@@ -86,3 +91,71 @@ TEST_P(RestTankTest, ATankFilledFromWallToWallStaysAtRest) {
 }
 INSTANTIATE_TEST_SUITE_P(Walls, RestTankTest, ::testing::Values("wcsph", "dfsph"),
                          [](const ::testing::TestParamInfo<const char*>& p) { return std::string(p.param); });
+
+// DFSPH's solves take the walls' pressure force in two shares (BoundaryModel::ForceInputs): the
+// push that does not depend on the fluid's pressure, with the viscous force, and the rest. Their
+// sum must be the samples' force: deep in a tank, where no sample's pressure clamps at 0 and the
+// rest is -(p_i + c_i) G_i, and at its surface beside a wall, where it clamps and the rest is the
+// samples' force less the push. A jittered lattice, a hydrostatic pressure with noise, the top
+// layer at p = 0.
+TEST(Walls, ThePressureForceInTwoSharesIsTheSamplesForce) {
+  const double s = 0.01;
+  const CubicSplineKernel W(Real(2 * s));
+  const Vec3 g(0, Real(-9.81), 0);
+  ParticleWalls walls(BoundaryParticles(sampleContainer({0, 0, 0}, {0.1, 0.1, 0.1}, s, 2, {BoxFace::PlusY})));
+  const UniformGrid grid(Vec3d(-0.05, -0.05, -0.05), Vec3d(0.15, 0.15, 0.15), W.supportRadius());
+  walls.prepare({}, grid, W, Real(s));
+
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<Real> jitter(Real(-0.1 * s), Real(0.1 * s)), noise(Real(0.8), Real(1.2));
+  std::vector<Vec3> placed;
+  for (int a = 0; a < 10; ++a)
+    for (int b = 0; b < 6; ++b)
+      for (int c = 0; c < 10; ++c)
+        placed.push_back(Vec3(Real((a + 0.5) * s), Real((b + 0.5) * s), Real((c + 0.5) * s)) +
+                         Vec3(jitter(rng), jitter(rng), jitter(rng)));
+  CellSort sort;
+  sort.sort({}, grid, Box{{-0.05, -0.05, -0.05}, {0.15, 0.15, 0.15}}, Vec3Columns(placed).view());
+  Vec3Columns x;
+  for (Index i : sort.order()) x.push_back(placed[i]);
+  const Index n = x.size();
+  ASSERT_EQ(n, Index(placed.size()));
+  NeighborList fluid;
+  fluid.build({}, grid, W.supportRadius(), x.view(), x.view(), sort.cellStart(), true);
+  walls.findNeighbors({}, grid, W, x.view(), sort.cellStart());
+
+  const Real rho0 = 1000, top = Real(0.06);
+  std::vector<Vec3> u(n);
+  std::vector<Real> rho(n), p(n), rhoM(n, rho0);
+  Index surface = 0;
+  for (Index i = 0; i < n; ++i) {
+    rho[i] = rho0 * noise(rng) / noise(rng);
+    const bool free = x[i].y > top - Real(s);
+    surface += free;
+    p[i] = free ? 0 : rho0 * -g.y * (top - x[i].y) * noise(rng);
+  }
+  ASSERT_GT(surface, Index(50));
+  std::vector<Vec3> G(n);
+  walls.velocityGradients({}, W, x.view(), G, {});
+
+  BoundaryModel::ForceInputs in{x.view(), u, rho, p, rhoM, &fluid, 0, 0, Real(1e-6), g, true, true, {}};
+  std::vector<Vec3> whole(n), shares(n);
+  walls.addForces({}, W, in, whole);
+  BoundaryModel::ForceInputs rest = in;
+  rest.wallGrad = G;
+  walls.addForces({}, W, rest, shares);
+  BoundaryModel::ForceInputs push{x.view(), u, rho, {}, rhoM, &fluid, 0, 0, Real(1e-6), {}, false, false, {}};
+  push.push = g;
+  std::vector<Vec3> pushed(n);
+  walls.addForces({}, W, push, pushed);
+
+  Real scale = 0, pushScale = 0;
+  for (Index i = 0; i < n; ++i) {
+    scale = std::max(scale, norm(whole[i]));
+    pushScale = std::max(pushScale, norm(pushed[i]));
+  }
+  ASSERT_GT(pushScale, Real(0.1) * scale);  // the push is a large share: leaving it out would show
+  for (Index i = 0; i < n; ++i)
+    ASSERT_LT(norm(shares[i] + pushed[i] - whole[i]), Real(2e-5) * scale)
+        << "particle " << i << " at " << x[i].x << ", " << x[i].y << ", " << x[i].z;
+}

@@ -59,6 +59,17 @@ class BoundaryModel {
     // mixture/pressure_solve.hpp; forEachNeighborRecord), for the extrapolation's pass over the
     // fluid neighbours; empty: it reads x.
     std::span<const Real> fluidPoints{};
+    // The walls' pressure force in two shares, for static walls (DFSPH's solves, which evaluate it
+    // some seven times a part at the same positions). Where no sample's p_b is clamped at 0, p_b =
+    // c_i - rho_i g . x_ib with c_i = p~_i + rho_i g . (x_i - x~_i), so the force is
+    // -(p_i + c_i) G_i + rho_i S_i, S_i = sum_b V_b (g . x_ib) grad W_ib.
+    //  - push: adds push_i S_i times rho_i (the share without the fluid's pressure: the viscous
+    //    force's pass carries it, with push = g times its sub-steps);
+    //  - wallGrad (G_i of velocityGradients, these walls alone): the pressure's pass adds the rest,
+    //    -(p_i + c_i) G_i where c_i >= rho_i |g| h (then no p_b clamps), and otherwise the samples'
+    //    force less rho_i S_i.
+    Vec3 push{};
+    std::span<const Vec3> wallGrad{};
   };
   virtual void addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
                          std::span<Vec3> f) const = 0;

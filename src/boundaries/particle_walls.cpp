@@ -1,6 +1,7 @@
 #include "boundaries/particle_walls.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <type_traits>
 
 #include "neighbors/neighbor_lanes.hpp"
@@ -79,6 +80,13 @@ void ParticleWalls::velocityGradients(const ExecutionPolicy& policy, const Cubic
 
 void ParticleWalls::addForces(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const ForceInputs& in,
                               std::span<Vec3> f) const {
+  // The two shares of ForceInputs: for static walls, the push without pressure, G_i of these walls alone.
+  const bool push = in.push != Vec3{}, split = !in.wallGrad.empty();
+  if ((push || split) && !moving_.empty())
+    throw std::logic_error("ParticleWalls::addForces: the pressure force in two shares is for static walls");
+  if ((push && in.pressure) || (split && (!in.pressure || in.viscosity != 0 || in.wallFriction > 0)))
+    throw std::logic_error(
+        "ParticleWalls::addForces: the push goes with the viscous force, the rest with the pressure");
   addForcesOf(particles_.view(), neighbors_, policy, kernel, in, f);
   if (!moving_.empty()) addForcesOf(moving_.view(), movingNeighbors_, policy, kernel, in, f);
 }
@@ -90,6 +98,14 @@ void ParticleWalls::addForcesOf(const WallSampleView& walls, const NeighborList&
   // Without viscosity (DFSPH's solves) the loop reads neither the velocities nor the normals.
   const bool moving = !walls.velocity.empty(), friction = in.wallFriction > 0;
   const bool viscous = in.viscosity != 0 || friction;
+  if (in.push != Vec3{}) {  // the viscous force's pass, static walls (addForces)
+    if (!viscous)
+      addForcesWith<false, false, false, false, true>(walls, neighbors, policy, kernel, in, f);
+    else
+      friction ? addForcesWith<false, false, true, true, true>(walls, neighbors, policy, kernel, in, f)
+               : addForcesWith<false, false, false, true, true>(walls, neighbors, policy, kernel, in, f);
+    return;
+  }
   auto with = [&](auto extrapolated) {
     constexpr bool e = decltype(extrapolated)::value;
     if (!viscous)
@@ -110,7 +126,7 @@ void ParticleWalls::addForcesOf(const WallSampleView& walls, const NeighborList&
     with(std::false_type{});
 }
 
-template <bool Extrapolated, bool Moving, bool Friction, bool Viscous>
+template <bool Extrapolated, bool Moving, bool Friction, bool Viscous, bool Push>
 void ParticleWalls::addForcesWith(const WallSampleView& walls, const NeighborList& neighbors,
                                   const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef,
                                   const ForceInputs& in, std::span<Vec3> f) const {
@@ -120,6 +136,7 @@ void ParticleWalls::addForcesWith(const WallSampleView& walls, const NeighborLis
   const auto nb = walls.normal;
   const auto Vb = walls.volume;
   const Real eta = in.viscosity, etaW = in.wallFriction;
+  const Real gh = norm(in.gravity) * kernel.supportRadius();  // the most g . x_ib can lower p_b by, per rho_i
   forEachParticle(policy, in.x.size(), [&](Index i) {
     if (neighbors[i].empty()) return;
     const Vec3 xi = in.x[i], ui = in.u[i];
@@ -150,6 +167,18 @@ void ParticleWalls::addForcesWith(const WallSampleView& walls, const NeighborLis
       pBase = (W0 * pi + laneSum(sp)) / sumW;
       xBase = xi + laneSum(sx, sy, sz) / sumW;
     }
+    // The pressure's share alone (ForceInputs::wallGrad): p_b = c - rho_i g . x_ib >= c - rho_i |g| h.
+    // Where that may clamp, the samples' force less the push rho_i S_i, which is in the velocities.
+    Real pushed = 0;
+    if constexpr (!Moving && !Viscous)
+      if (!in.wallGrad.empty()) {
+        const Real c = pBase + rhoi * dot(in.gravity, xi - xBase);
+        if (c >= rhoi * gh) {
+          f[i] -= (pi + c) * in.wallGrad[i];
+          return;
+        }
+        pushed = rhoi;
+      }
     Real fx[kLanes] = {}, fy[kLanes] = {}, fz[kLanes] = {};
     forEachNeighborLane(neighbors, i, [&](int t, Index b, Real w) {
       const Vec3 x_ib = xi - xb[b];
@@ -162,6 +191,8 @@ void ParticleWalls::addForcesWith(const WallSampleView& walls, const NeighborLis
         if (in.wallAcceleration) gb -= ab[b];
       const Real pb = std::max(Real(0), pBase + rhoi * dot(gb, xb[b] - xBase));
       Real s = -Vb[b] * (pi + pb);
+      if constexpr (!Moving && !Viscous) s -= pushed * Vb[b] * dot(in.gravity, x_ib);
+      if constexpr (Push) s += rhoi * Vb[b] * dot(in.push, x_ib);
       if constexpr (Viscous) {
         // Eq. 14 against the sample with rho_j = rho_i and m_j = rho_m,i V_b, times rho_i for
         // "per unit volume": free slip (eta, normal relative velocity) and friction (eta_w).

@@ -69,7 +69,7 @@ class ParticleWalls final : public BoundaryModel {
  private:
   void addForcesOf(const WallSampleView& walls, const NeighborList& neighbors, const ExecutionPolicy& policy,
                    const CubicSplineKernel& kernel, const ForceInputs& in, std::span<Vec3> f) const;
-  template <bool Extrapolated, bool Moving, bool Friction, bool Viscous>
+  template <bool Extrapolated, bool Moving, bool Friction, bool Viscous, bool Push = false>
   void addForcesWith(const WallSampleView& walls, const NeighborList& neighbors, const ExecutionPolicy& policy,
                      const CubicSplineKernel& kernel, const ForceInputs& in, std::span<Vec3> f) const;
 

@@ -189,7 +189,9 @@ struct MixtureSolver::SolveContext {
               gravity,
               /*wallAcceleration=*/!impulse,
               /*pressure=*/true,
-              /*fluidPoints=*/points} {}
+              /*fluidPoints=*/points} {
+    if (s.wallsInTwoShares()) walls.wallGrad = wallGrad;  // the push is in the velocities (computeViscousForces)
+  }
 
   // f(pressure); with fluid = false the fluid's share is in f already (the divergence solve's
   // first, from computeSolveDiagonal). With p2, the fluid's share of f(p2) into f2 from the same pairs.
@@ -377,9 +379,15 @@ double MixtureSolver::viscousStepBound() const {
 }
 
 void MixtureSolver::computeViscousForces() {
-  // Eq. 13 and 14 at zero pressure, and no pressure at the walls either.
+  // Eq. 13 and 14 at zero pressure, and no pressure at the walls either, but for the share of
+  // the walls' pressure force that does not depend on the fluid's (the density solve adds the
+  // rest: BoundaryModel::ForceInputs), once over the part's sub-steps.
   const auto f = store_.get(fields_.f);
-  computeForces(f, false);
+  const int substeps = params_.model == MixtureModel::Dynamic
+                           ? int(std::max(1.0, std::ceil(dt_ / viscousStepBound() * (1 - 1e-12))))
+                           : 1;
+  const Vec3 g(params_.gravity);
+  computeForces(f, false, wallsInTwoShares() ? g * Real(substeps) : Vec3{});
   if (fields_.fv.valid()) {
     // The equilibrium model: added to the divergence solve's impulse in fv (at the velocities
     // before that impulse).
@@ -399,7 +407,6 @@ void MixtureSolver::computeViscousForces() {
   const auto uk = store_.get(fields_.uk);
   const auto u = store_.get(fields_.u);
   const InverseDensity b = inverseDensity();
-  const int substeps = int(std::max(1.0, std::ceil(dt_ / viscousStepBound() * (1 - 1e-12))));
   const Real dt = Real(dt_ / substeps);
   for (int step = 0; step < substeps; ++step) {
     if (step > 0) computeForces(f, false);

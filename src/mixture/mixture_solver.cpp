@@ -361,7 +361,7 @@ void MixtureSolver::computeDensityAndPressure() {
   if (!r.empty()) writeSolvePoints(policy_, V0, x, rho, rhoM, r);
 }
 
-void MixtureSolver::computeForces(std::span<Vec3> f, bool pressure) {
+void MixtureSolver::computeForces(std::span<Vec3> f, bool pressure, const Vec3& push) {
   const FieldStore& s = store_;
   const Real h = kernel_.supportRadius();
   const Real epsH2 = Real(params_.epsilon) * h * h;
@@ -386,6 +386,7 @@ void MixtureSolver::computeForces(std::span<Vec3> f, bool pressure) {
                                 pressure ? Vec3(params_.gravity) : Vec3{},
                                 pressure,
                                 pressure};
+  in.push = push;
   walls_->addForces(policy_, kernel_, in, f);
 }
 

@@ -176,8 +176,12 @@ class MixtureSolver {
   void sortAndFindNeighbors(bool densityFollows = true);
   void computeDensityAndPressure();  // steps 2-3
   // Step 4 into f; without pressure (p not read): the viscous force alone, the walls'
-  // pressure carrying neither gravity nor a moving wall's acceleration.
-  void computeForces(std::span<Vec3> f, bool pressure);
+  // pressure carrying neither gravity nor a moving wall's acceleration, but for the share of it
+  // without the fluid's pressure times `push` (BoundaryModel::ForceInputs::push).
+  void computeForces(std::span<Vec3> f, bool pressure, const Vec3& push = {});
+  // Whether DFSPH takes the walls' pressure force in two shares (BoundaryModel::ForceInputs):
+  // static walls only.
+  bool wallsInTwoShares() const { return params_.pressure == PressureSolver::Dfsph && !walls_->moves(); }
   // model.pressure = "dfsph" in place of steps 3-4 (mixture/incompressible_step.cpp):
   void addIncompressibleFields();
   void prepareSolves();         // b_i, G_i, c_i, A_i at the new positions, q's and p's warm starts
