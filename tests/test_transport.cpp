@@ -236,6 +236,51 @@ TEST(PhaseTransport, LambdaCorrectionMatchesAlgorithmTwoWrittenOutPlainly) {
   }
 }
 
+// DFSPH hands the correction its predicted velocities' storage for its per-particle arrays
+// (TransportInputs::spare), which the solves overwrite between steps: the same bits as with the
+// correction's own arrays, from storage left full of ones, in a correction called again (its
+// flags zeroed at each call), and none of those arrays' bytes held by the correction.
+TEST(PhaseTransport, LambdaCorrectionInSpareStorageGivesTheSameBits) {
+  // Many particles to correct (every particle re-predicted), and few in a corner (only they and
+  // their neighbours, marked in a flag).
+  Block corner(16, 2, 7);
+  for (Index i = 0; i < corner.size(); ++i) {
+    const Vec3 x = corner.x[i];
+    const bool pure = x.x < Real(0.02) && x.y < Real(0.02) && x.z < Real(0.02);
+    corner.alpha[2 * i] = pure ? Real(0) : Real(0.5);
+    corner.alpha[2 * i + 1] = 1 - corner.alpha[2 * i];
+    corner.drift[i] = Vec3(Real(-2), Real(0.5), 0) * corner.alpha[2 * i];
+  }
+  const Block stressed = stressedBlock();
+  for (const Block* b : std::initializer_list<const Block*>{&stressed, &corner}) {
+    const TransportInputs own = b->inputs(Real(b == &corner ? 1e-4 : 1e-2), Real(1e-4));
+    const Index n = own.x.size();
+    for (const bool keep : {true, false}) {
+      LambdaCorrection reference(2, keep), spared(2, keep);
+      std::vector<Real> expected(b->alpha.size()), pred(b->alpha.size());
+      TransportReport r1, r2;
+      reference.predict({}, own, expected, r1);
+      std::vector<Real> spare(3 * std::size_t(n));
+      TransportInputs in = own;
+      in.spare = spare;
+      for (int call = 0; call < 2; ++call) {
+        std::fill(reinterpret_cast<unsigned char*>(spare.data()),
+                  reinterpret_cast<unsigned char*>(spare.data() + spare.size()), static_cast<unsigned char>(1));
+        spared.predict({}, in, pred, r2);
+        ASSERT_GT(r2.correctedParticles, 0u);
+        EXPECT_EQ(r2.correctedParticles, r1.correctedParticles);
+        for (std::size_t q = 0; q < pred.size(); ++q) ASSERT_EQ(pred[q], expected[q]) << q << ", keep " << keep;
+        for (Index i = 0; i < n; ++i) ASSERT_EQ(spared.lambda()[i], reference.lambda()[i]) << i;
+      }
+      EXPECT_EQ(spared.lambda().data(), spare.data());
+      EXPECT_LE(spared.allocatedBytes() + std::size_t(n) * (2 * sizeof(Real) + 3), reference.allocatedBytes());
+      if (b == &corner) {
+        EXPECT_LT(r1.correctedParticles * 64, n) << "few to correct";
+      }
+    }
+  }
+}
+
 TEST(PhaseTransport, LambdaCorrectionKeepsFractionsNonNegativeAndVolumeExact) {
   Block b = stressedBlock();
   const auto v0 = b.volumes(b.alpha);

@@ -449,6 +449,8 @@ TransportInputs MixtureSolver::prepareTransport() {
     writeFluxPoints(policy_, in.x, in.alpha, store_.get(fields_.fluxPoints));
     in.points = std::as_const(store_).get(fields_.fluxPoints);
   }
+  // DFSPH's predicted velocities: read only within a part's solves.
+  if (fields_.v.valid()) in.spare = store_.scratchAs<Real>(fields_.v);
   return in;
 }
 

@@ -74,9 +74,35 @@ bool correctPrediction(const TransportInputs& in, const CubicSplineKernel& kerne
 }  // namespace
 
 std::size_t LambdaCorrection::allocatedBytes() const {
-  return (lambda_.capacity() + lambdaBefore_.capacity()) * sizeof(Real) + fluxes_.capacity() * sizeof(KeptFlux) +
-         negative_.capacity() + updated_.capacity() + marked_.capacity() +
+  return ownReals_.capacity() * sizeof(Real) + fluxes_.capacity() * sizeof(KeptFlux) + ownFlags_.capacity() +
          (negativeList_.capacity() + dirtyList_.capacity() + blockOffsets_.capacity()) * sizeof(Index);
+}
+
+void LambdaCorrection::placeArrays(std::span<Real> spare, Index n) {
+  const std::size_t m = n;
+  if (spare.size() * sizeof(Real) >= m * (2 * sizeof(Real) + 3)) {
+    // The spare storage is written by others between the calls: both flags are zeroed again.
+    ownReals_ = {};
+    ownFlags_ = {};
+    lambda_ = spare.first(m);
+    lambdaBefore_ = spare.subspan(m, m);
+    const std::span<std::uint8_t> flags(reinterpret_cast<std::uint8_t*>(spare.data() + 2 * m), 3 * m);
+    negative_ = flags.first(m);
+    updated_ = flags.subspan(m, m);
+    marked_ = flags.subspan(2 * m, m);
+    std::fill_n(updated_.data(), 2 * m, std::uint8_t(0));  // updated_ and marked_, one after the other
+    return;
+  }
+  // Both flags are cleared again after every use: they need zeroing only when n changes.
+  if (ownReals_.size() != 2 * m || ownFlags_.size() != 3 * m) {
+    ownReals_.assign(2 * m, Real(1));
+    ownFlags_.assign(3 * m, 0);
+  }
+  lambda_ = std::span<Real>(ownReals_).first(m);
+  lambdaBefore_ = std::span<Real>(ownReals_).subspan(m, m);
+  negative_ = std::span<std::uint8_t>(ownFlags_).first(m);
+  updated_ = std::span<std::uint8_t>(ownFlags_).subspan(m, m);
+  marked_ = std::span<std::uint8_t>(ownFlags_).subspan(2 * m, m);
 }
 
 void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInputs& in, std::span<Real> alphaNext,
@@ -85,14 +111,9 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
   const Index n = in.x.size();
   const CubicSplineKernel kernel = *in.kernel;
   const NeighborList& neighbors = *in.neighbors;
-  lambda_.assign(n, Real(1));
-  lambdaBefore_.assign(n, Real(1));
-  negative_.resize(n);
-  // Both flags are cleared again after every use: they need zeroing only when n changes.
-  if (updated_.size() != n) {
-    updated_.assign(n, 0);
-    marked_.assign(n, 0);
-  }
+  placeArrays(in.spare, n);
+  std::fill(lambda_.begin(), lambda_.end(), Real(1));
+  std::fill(lambdaBefore_.begin(), lambdaBefore_.end(), Real(1));
 
   // First prediction, lambda = 1 everywhere, keeping every pair's fluxes or not.
   auto one = [](Index) { return Real(1); };

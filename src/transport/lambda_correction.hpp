@@ -62,13 +62,18 @@ class LambdaCorrection final : public TransportScheme {
   int maxIterations_;
   bool keepFluxes_;
   Real tolerance_;
-  std::vector<Real> lambda_, lambdaBefore_;
+  // The per-particle arrays: in the transport's spare storage where it has room for them
+  // (TransportInputs::spare), else in ownReals_ and ownFlags_. Per particle: lambda and lambda of
+  // the round before; whether a fraction is negative, whether lambda was updated this round (bit
+  // 0; above it the particle's class of pairs that exchange nothing), and whether it is listed for
+  // re-prediction.
+  void placeArrays(std::span<Real> spare, Index n);
+  std::span<Real> lambda_, lambdaBefore_;
+  std::span<std::uint8_t> negative_, updated_, marked_;
+  std::vector<Real> ownReals_;
+  std::vector<std::uint8_t> ownFlags_;
   std::vector<KeptFlux> fluxes_;
-  // Per particle: whether a fraction is negative, whether lambda was updated this round (bit 0;
-  // above it the particle's class of pairs that exchange nothing), and whether it is listed for
-  // re-prediction; the negative and the listed particles, and where each block's negative ones
-  // begin in the list.
-  std::vector<std::uint8_t> negative_, updated_, marked_;
+  // The negative and the listed particles, and where each block's negative ones begin in the list.
   std::vector<Index> negativeList_, dirtyList_, blockOffsets_;
 };
 

@@ -37,6 +37,10 @@ struct TransportInputs {
   // writeFluxPoints), which the pair loops read with one 16-byte load per neighbour
   // (forEachNeighborRecord) where they read the four from three columns and alpha one by one.
   std::span<const Real> points;
+  // Optional: storage that nothing else reads or writes from the transport's start to the next
+  // step's (DFSPH's predicted velocities), which a correction may keep its per-particle arrays in
+  // (LambdaCorrection: 11 bytes of 12 with two phases) where it would hold its own.
+  std::span<Real> spare;
 };
 
 // The records of TransportInputs::points from x and alpha (two phases).
@@ -219,7 +223,7 @@ inline void predictEmptied(const TransportInputs& in, Index i, Real* out) {
 // visit must then add nothing where no neighbour changed.
 template <class Visit>
 void visitSeedsAndNeighbors(const ExecutionPolicy& policy, const NeighborList& neighbors, Index n,
-                            std::span<const Index> seeds, std::vector<std::uint8_t>& marked, std::vector<Index>& list,
+                            std::span<const Index> seeds, std::span<std::uint8_t> marked, std::vector<Index>& list,
                             Visit&& visit) {
   if (seeds.size() * 64 >= std::size_t(n)) {
     forEachParticle(policy, n, visit);
