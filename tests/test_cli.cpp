@@ -209,6 +209,8 @@ TEST(Cli, BenchWholeRunsTheSceneToItsEndAndReportsMeans) {
   EXPECT_NEAR(row["wall_s_per_simulated_s"].get<double>(), row["wall_s"].get<double>() / 0.005,
               1e-9 * row["wall_s_per_simulated_s"].get<double>());
   EXPECT_LT(row["max_volume_rel_error"].get<double>(), 1e-5);
+  // At least the fields' state: positions, two fractions, two phase velocities and the mixture's.
+  EXPECT_GT(row["peak_solver_bytes_per_particle"].get<double>(), 12.0 + 8 + 24 + 12);
 
   // --end-time belongs to whole runs.
   const Outcome bad = runProgram("bench " + scene + " --end-time 0.005");

@@ -83,12 +83,15 @@ schema::Json benchWholeRun(const Scene& scene, const std::string& source, const 
   const double n0 = solver.particleCount();
   // The transport's counts are per-step means over each frame: weighted by the frame's steps.
   double corrected = 0, clamped = 0;
+  // The solver's own allocation grows with the lists of a splash: its largest per particle at a frame.
+  double peakBytes = 0;
   std::uint64_t lastStep = 0;
   const RunResult r = sim.run({.endTime = settings.endTime}, nullptr, nullptr, [&](const FrameRecord& f) {
     const double steps = double(f.step - lastStep);
     corrected += f.correctedParticles * steps;
     clamped += f.clampedParticles * steps;
     lastStep = f.step;
+    peakBytes = std::max(peakBytes, double(solver.memoryUse().total()) / std::max(1.0, double(solver.particleCount())));
   });
   const double steps = double(std::max<std::uint64_t>(r.steps, 1));
   const double simulated = solver.time();
@@ -111,6 +114,7 @@ schema::Json benchWholeRun(const Scene& scene, const std::string& source, const 
                       {"corrected_per_step", corrected / steps},
                       {"clamped_per_step", clamped / steps},
                       {"max_volume_rel_error", volumeError},
+                      {"peak_solver_bytes_per_particle", peakBytes},
                       {"status", r.completed ? std::string("completed") : r.failure},
                       {"threads", resolvedThreadCount(solver.policy())},
                       {"precision", build::precision()},

@@ -36,7 +36,8 @@ struct WholeRunSettings {
 // wall_s, the means of neighbors_ms, density_ms, momentum_ms, transport_ms, control_ms and
 // ms_per_step, sec_per_frame (the wall time over the frames), wall_s_per_simulated_s, the
 // transport's corrected_per_step and clamped_per_step (means), max_volume_rel_error (over the
-// phases and frames), status ("completed" or the blow-up), threads, precision, native_tuning.
+// phases and frames), peak_solver_bytes_per_particle (the solver's own allocation per particle,
+// the largest at a frame), status ("completed" or the blow-up), threads, precision, native_tuning.
 schema::Json benchWholeRun(const Scene& scene, const std::string& source, const WholeRunSettings& settings);
 
 }  // namespace mixsph
