@@ -24,6 +24,10 @@
 //    rho_i g . (x_b - x_i)) (Akinci et al. 2012's mirroring; mixsph's first wall model), for
 //    comparison.
 //
+// DFSPH's solves take the pressure force of static walls in two shares: the push that does not
+// depend on the fluid's pressure once a part, and the rest with each pressure, which needs no walk
+// over the samples where none of their p_b can clamp (BoundaryModel::ForceInputs).
+//
 // Moving walls (moving_walls.hpp) are a second set of samples with velocities v_b, which the
 // viscous terms take relative velocities to, and accelerations a_b; they are placed and sorted
 // again every step, the static set never.

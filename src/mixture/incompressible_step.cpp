@@ -4,8 +4,10 @@
 //   2. the divergence-free solve: an impulse q (Pa s) that makes the velocities of the last step
 //      divergence-free where the fluid is at its rest density, applied to every phase by its
 //      own density (u_k += f(q) / rho_k, Eq. 15's pressure term as an impulse);
-//   3. the viscous forces (Eq. 14 and the walls') at those velocities, applied to every phase by
-//      its own density (u_k += dt f_v / rho_k, Eq. 15's viscous term);
+//   3. the viscous forces (Eq. 14 and the walls') at those velocities, with static walls the share
+//      of the walls' pressure force that does not depend on the fluid's pressure (its push,
+//      BoundaryModel::ForceInputs; 4 adds the rest), applied to every phase by its own density
+//      (u_k += dt f_v / rho_k, Eq. 15's viscous term);
 //   4. the constant-density solve: the pressure p (Pa) with which the velocity of the step,
 //      v = u + dt (b f(p) + g), carries every particle to its rest density;
 //   5. the phase velocities from f = f(p) (Eq. 15, 16) as with WCSPH, then advection.
