@@ -93,11 +93,10 @@ void LambdaCorrection::placeArrays(std::span<Real> spare, Index n) {
     std::fill_n(updated_.data(), 2 * m, std::uint8_t(0));  // updated_ and marked_, one after the other
     return;
   }
-  // Both flags are cleared again after every use: they need zeroing only when n changes.
-  if (ownReals_.size() != 2 * m || ownFlags_.size() != 3 * m) {
-    ownReals_.assign(2 * m, Real(1));
-    ownFlags_.assign(3 * m, 0);
-  }
+  // The lambdas are set by predict; both flags are cleared again after every use, so they need
+  // zeroing only when n changes.
+  ownReals_.resize(2 * m);
+  if (ownFlags_.size() != 3 * m) ownFlags_.assign(3 * m, 0);
   lambda_ = std::span<Real>(ownReals_).first(m);
   lambdaBefore_ = std::span<Real>(ownReals_).subspan(m, m);
   negative_ = std::span<std::uint8_t>(ownFlags_).first(m);

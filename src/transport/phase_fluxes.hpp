@@ -37,9 +37,10 @@ struct TransportInputs {
   // writeFluxPoints), which the pair loops read with one 16-byte load per neighbour
   // (forEachNeighborRecord) where they read the four from three columns and alpha one by one.
   std::span<const Real> points;
-  // Optional: storage that nothing else reads or writes from the transport's start to the next
-  // step's (DFSPH's predicted velocities), which a correction may keep its per-particle arrays in
-  // (LambdaCorrection: 11 bytes of 12 with two phases) where it would hold its own.
+  // Optional: storage that nothing else reads or writes from the transport's start to its end
+  // (DFSPH's predicted velocities, which only a part's solves use), which a correction may keep its
+  // per-particle arrays in (LambdaCorrection: 11 bytes of 12) where it would hold its own; others
+  // write over it between calls.
   std::span<Real> spare;
 };
 
