@@ -212,6 +212,21 @@ TEST(Cli, BenchWholeRunsTheSceneToItsEndAndReportsMeans) {
   // At least the fields' state: positions, two fractions, two phase velocities and the mixture's.
   EXPECT_GT(row["peak_solver_bytes_per_particle"].get<double>(), 12.0 + 8 + 24 + 12);
 
+  // With DFSPH: the parts, and the bounds that set them, which add up to the parts. The tiny tank
+  // at rest in steps of 10 ms and parts of at most 2 ms: max_part sets them.
+  const Outcome dfsph = runProgram("bench --whole " + scene +
+                                   " --end-time 0.02 --threads 1 --json --set model.pressure=dfsph --set time.cfl=null"
+                                   " --set time.step=0.01 --set model.incompressible.max_part=0.002");
+  ASSERT_EQ(dfsph.status, 0) << dfsph.output;
+  const Json parts = Json::parse(dfsph.output);
+  EXPECT_EQ(parts["pressure"], "dfsph");
+  EXPECT_EQ(parts["parts"], 10);
+  std::uint64_t setBy = 0;
+  for (const char* bound : {"step", "max_part", "velocity", "drift", "viscosity"})
+    setBy += parts["parts_set_by"][bound].get<std::uint64_t>();
+  EXPECT_EQ(setBy, 10u);
+  EXPECT_EQ(parts["parts_set_by"]["max_part"], 10);
+
   // --end-time belongs to whole runs.
   const Outcome bad = runProgram("bench " + scene + " --end-time 0.005");
   EXPECT_EQ(bad.status, 2);

@@ -159,6 +159,53 @@ TEST(Incompressible, AFramesStepTakesPartsNoLongerThanMaxPartAndFewerOfThem) {
   EXPECT_LT(frames.maxVolumeError, 1e-4);
 }
 
+// Each part is counted by the bound that set its length, and the counts add up to the parts.
+// transport_small.json in steps of a frame with parts of at most 2 ms: at rest max_part divides
+// the step; as the column collapses the mixture's speed sets the parts; with the drift CFL made 40
+// times as strict (0.05 s a part), the phases' drift against the mixture sets them.
+TEST(Incompressible, EachPartIsCountedByTheBoundThatSetIt) {
+  auto run = [](const std::string& driftCfl) {
+    Simulation sim(
+        test::sceneFile("scenes/transport_small.json", {"model.pressure=dfsph", "time.cfl=null", "time.step=0.04",
+                                                        "model.incompressible.max_part=0.002", driftCfl, "time.end=1"}),
+        "transport_small");
+    MixtureSolver& s = sim.solver();
+    std::vector<PressureReport> reports;
+    while (s.time() < 0.24 - 1e-9) {
+      s.step();
+      reports.push_back(s.lastPressure());
+    }
+    return reports;
+  };
+  auto count = [](const PressureReport& r, PartBound b) { return r.partsSetBy[std::size_t(b)]; };
+  auto total = [](const PressureReport& r) {
+    std::uint64_t sum = 0;
+    for (std::uint64_t c : r.partsSetBy) sum += c;
+    return sum;
+  };
+  const std::vector<PressureReport> usual = run("model.incompressible.drift_cfl=2");
+  // The first step, at rest: max_part alone, the step's last part too.
+  EXPECT_EQ(usual.front().parts, 20u);
+  EXPECT_EQ(count(usual.front(), PartBound::MaxPart), 20u);
+  // From 0.12 s, the collapse's speed.
+  const PressureReport &early = usual[2], &late = usual.back();
+  EXPECT_EQ(total(late), late.parts);
+  const std::uint64_t parts = late.parts - early.parts;
+  const std::uint64_t byVelocity = count(late, PartBound::Velocity) - count(early, PartBound::Velocity);
+  RecordProperty("parts_from_0.12_s", std::to_string(parts));
+  RecordProperty("parts_set_by_velocity", std::to_string(byVelocity));
+  EXPECT_GT(byVelocity, parts * 3 / 4);
+  EXPECT_EQ(count(late, PartBound::Viscosity), 0u);  // the dynamic model sub-steps its viscosity
+  EXPECT_EQ(count(late, PartBound::Step), 0u);
+
+  const PressureReport strict = run("model.incompressible.drift_cfl=0.05").back();
+  EXPECT_EQ(total(strict), strict.parts);
+  RecordProperty("strict_parts", std::to_string(strict.parts));
+  RecordProperty("strict_parts_set_by_drift", std::to_string(count(strict, PartBound::Drift)));
+  EXPECT_GT(count(strict, PartBound::Drift), strict.parts / 2);
+  EXPECT_GT(count(strict, PartBound::Drift), 10 * count(late, PartBound::Drift) + 10);
+}
+
 TEST(Incompressible, TheRunIsTheSameWhateverTheThreadCount) {
   auto state = [](int threads) {
     Simulation sim(test::sceneFile("scenes/transport_small.json",

@@ -243,8 +243,24 @@ void MixtureSolver::addIncompressibleFields() {
   jacobiFloor_ = 0.5 * V0 * V0 * sum;
 }
 
-int MixtureSolver::substepCount(double rest) const {
-  if (params_.pressure != PressureSolver::Dfsph) return 1;  // WCSPH's step is the acoustic one
+const char* partBoundName(PartBound b) {
+  switch (b) {
+    case PartBound::Step:
+      return "step";
+    case PartBound::MaxPart:
+      return "max_part";
+    case PartBound::Velocity:
+      return "velocity";
+    case PartBound::Drift:
+      return "drift";
+    case PartBound::Viscosity:
+      return "viscosity";
+  }
+  return "step";
+}
+
+MixtureSolver::PartCount MixtureSolver::substepCount(double rest) const {
+  if (params_.pressure != PressureSolver::Dfsph) return {};  // WCSPH's step is the acoustic one
   const IncompressibleParams& ip = params_.incompressible;
   const Index K = phases_.count(), n = store_.size();
   const auto u = store_.get(fields_.u);
@@ -254,19 +270,21 @@ int MixtureSolver::substepCount(double rest) const {
   // The largest 1 / dt each particle allows: its speed over cfl s, its phases' drift over drift_cfl s.
   const double s = params_.spacing;
   const double mix = 1 / (ip.cfl * s), drift = 1 / (ip.driftCfl * s);
-  const double rate = errorSum_.reduce(
-      policy_, n, 0.0,
+  const std::array<double, 2> rates = rateMax_.reduce(
+      policy_, n, std::array<double, 2>{},
       [&](Index begin, Index end) {
-        double r = 0;
+        std::array<double, 2> r{};
         for (Index i = begin; i < end; ++i) {
-          r = std::max(r, double(norm(u[i])) * mix);
+          r[0] = std::max(r[0], double(norm(u[i])) * mix);
           for (Index k = 0; k < K; ++k)
             if (alpha[std::size_t(i) * K + k] >= threshold)
-              r = std::max(r, double(norm(uk[std::size_t(i) * K + k] - u[i])) * drift);
+              r[1] = std::max(r[1], double(norm(uk[std::size_t(i) * K + k] - u[i])) * drift);
         }
         return r;
       },
-      [](double a, double b) { return std::max(a, b); });
+      [](const std::array<double, 2>& a, const std::array<double, 2>& b) {
+        return std::array<double, 2>{std::max(a[0], b[0]), std::max(a[1], b[1])};
+      });
   // Explicit viscosity: the dynamic model takes it in sub-steps of its own (computeViscousForces);
   // the equilibrium model's parts keep within its bound.
   const double viscous = params_.model == MixtureModel::Dynamic ? 0 : 1 / viscousStepBound();
@@ -275,8 +293,20 @@ int MixtureSolver::substepCount(double rest) const {
   // transport.json's whole run the parts were 0.81 of what the velocities allowed; within a step
   // of a frame they are nearly as long (docs/performance.md).
   const double longest = ip.maxPart > 0 ? 1 / ip.maxPart : 0;
-  const double parts = std::ceil(rest * std::max({rate, viscous, longest}) * (1 - 1e-12));
-  return int(std::clamp(parts, 1.0, double(ip.maxSubsteps)));
+  // The bound with the largest rate sets the part; ties go to the first of these.
+  const std::array<std::pair<double, PartBound>, 4> bounds{{{longest, PartBound::MaxPart},
+                                                            {rates[0], PartBound::Velocity},
+                                                            {rates[1], PartBound::Drift},
+                                                            {viscous, PartBound::Viscosity}}};
+  std::pair<double, PartBound> top{0, PartBound::Step};
+  for (const auto& b : bounds)
+    if (b.first > top.first) top = b;
+  const double parts = std::ceil(rest * top.first * (1 - 1e-12));
+  // One part for the whole step: the step set it. The last part of a divided step is set by the
+  // bound that divided it.
+  const bool whole = rest >= params_.timeStep * (1 - 1e-9);
+  if (parts <= 1 && (whole || top.first == 0)) return {1, PartBound::Step};
+  return {int(std::clamp(parts, 1.0, double(ip.maxSubsteps))), top.second};
 }
 
 void MixtureSolver::prepareSolves() {

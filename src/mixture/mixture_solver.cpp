@@ -105,7 +105,9 @@ void MixtureSolver::step() {
   int substeps = 0;
   while (done < params_.timeStep * (1 - 1e-9)) {
     const double rest = params_.timeStep - done;
-    dt_ = rest / double(substepCount(rest));
+    const PartCount count = substepCount(rest);
+    dt_ = rest / double(count.parts);
+    if (params_.pressure == PressureSolver::Dfsph) ++pressureReport_.partsSetBy[std::size_t(count.bound)];
     subTime_ = done;
     sum += advance();
     done += dt_;

@@ -3,6 +3,7 @@
 // one set of particles, each carrying the volume fraction and the velocity of every phase.
 // step() is SPEC section 2, stage by stage.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -58,6 +59,13 @@ struct FluidFields {
   FieldId<Real> fluxPoints;  // the transport's x_i and alpha_0,i (two phases; in points' storage with DFSPH)
 };
 
+// What set the length of a part of a step (model.pressure = "dfsph", MixtureSolver::substepCount):
+// the step itself, max_part, the mixture's velocity CFL, the phases' drift CFL, or the explicit
+// viscosity's bound (the equilibrium model).
+enum class PartBound : std::uint8_t { Step, MaxPart, Velocity, Drift, Viscosity };
+inline constexpr std::size_t kPartBounds = 5;
+const char* partBoundName(PartBound b);
+
 // The parts of the steps and what the incompressible solves did (model.pressure = "dfsph").
 struct PressureReport {
   int substeps = 1;  // parts the last step was taken in (1 with WCSPH)
@@ -65,6 +73,9 @@ struct PressureReport {
   // max(0, rho / rho_m - 1) at the start of each part, summed over the parts.
   std::uint64_t parts = 0, divergenceIterationsTotal = 0, densityIterationsTotal = 0;
   double compressionSum = 0;
+  // Since the start: the parts each bound set, the one that allowed the shortest part when the
+  // rest of the step was divided (indexed by PartBound).
+  std::array<std::uint64_t, kPartBounds> partsSetBy{};
 };
 
 // Wall-clock milliseconds of the stages of one step (the paper's Table 1 columns).
@@ -169,7 +180,12 @@ class MixtureSolver {
 
  private:
   StageTimes advance();              // steps 0-9 by dt_
-  int substepCount(double rest) const;  // parts of `rest` the velocities allow (1 with WCSPH)
+  // The parts of `rest` the velocities allow (1 with WCSPH), and what bounds them.
+  struct PartCount {
+    int parts = 1;
+    PartBound bound = PartBound::Step;
+  };
+  PartCount substepCount(double rest) const;
   void emitFluid();                  // step 0 (sources)
   // Step 1. With densityFollows, the sort's order goes into rho's storage, which the density
   // then writes again; a held step, which keeps its densities, lets the sort use its own.
@@ -218,7 +234,9 @@ class MixtureSolver {
   PhaseTransport transport_;
   TransportReport transportReport_{};
   PressureReport pressureReport_{};
-  mutable BlockReduction<double> errorSum_;  // the solves' errors, the substeps' largest rate
+  mutable BlockReduction<double> errorSum_;  // the solves' errors
+  // The largest rates 1 / dt of the mixture's and the drifts' CFL (substepCount).
+  mutable BlockReduction<std::array<double, 2>> rateMax_;
   StageTimes times_;
   std::uint64_t steps_ = 0;
   double dt_ = 0, dtLast_ = 0;  // the time step being taken (a part of the scene's with DFSPH), the last one
