@@ -131,7 +131,7 @@ schema::Json benchWholeRun(const Scene& scene, const std::string& source, const 
     out["mean_compression"] = p.compressionSum / parts;
     // Which bound set each part's length (mixture/incompressible_step.cpp, substepCount).
     schema::Json setBy = schema::Json::object();
-    for (std::size_t b = 0; b < kPartBounds; ++b) setBy[partBoundName(PartBound(b))] = p.partsSetBy[b];
+    for (std::size_t b = 0; b < kPartBounds; ++b) setBy[kPartBoundNames[b]] = p.partsSetBy[b];
     out["parts_set_by"] = setBy;
   } else {
     out["pressure"] = "wcsph";

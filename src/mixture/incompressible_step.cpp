@@ -243,22 +243,6 @@ void MixtureSolver::addIncompressibleFields() {
   jacobiFloor_ = 0.5 * V0 * V0 * sum;
 }
 
-const char* partBoundName(PartBound b) {
-  switch (b) {
-    case PartBound::Step:
-      return "step";
-    case PartBound::MaxPart:
-      return "max_part";
-    case PartBound::Velocity:
-      return "velocity";
-    case PartBound::Drift:
-      return "drift";
-    case PartBound::Viscosity:
-      return "viscosity";
-  }
-  return "step";
-}
-
 MixtureSolver::PartCount MixtureSolver::substepCount(double rest) const {
   if (params_.pressure != PressureSolver::Dfsph) return {};  // WCSPH's step is the acoustic one
   const IncompressibleParams& ip = params_.incompressible;

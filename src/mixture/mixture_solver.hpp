@@ -63,8 +63,9 @@ struct FluidFields {
 // the step itself, max_part, the mixture's velocity CFL, the phases' drift CFL, or the explicit
 // viscosity's bound (the equilibrium model).
 enum class PartBound : std::uint8_t { Step, MaxPart, Velocity, Drift, Viscosity };
-inline constexpr std::size_t kPartBounds = 5;
-const char* partBoundName(PartBound b);
+// Their names, in that order (mixsph bench --whole's parts_set_by).
+inline constexpr std::array<const char*, 5> kPartBoundNames{"step", "max_part", "velocity", "drift", "viscosity"};
+inline constexpr std::size_t kPartBounds = kPartBoundNames.size();
 
 // The parts of the steps and what the incompressible solves did (model.pressure = "dfsph").
 struct PressureReport {
