@@ -149,9 +149,13 @@ void BM_SolveDivergence(benchmark::State& state) {
   const std::vector<Real> points = solvePoints(s);
   const std::vector<Vec3> wallGrad(s.particleCount());
   std::vector<Real> div(s.particleCount());
+  // The block's velocities as the solves' velocity records.
+  const auto u = s.store().get(s.fields().u);
+  std::vector<Real> v(std::size_t(s.particleCount()) * kVelocityRecordReals);
+  for (Index i = 0; i < s.particleCount(); ++i) setVelocityRecord(v, i, u[i]);
   for (auto _ : state)
-    computeVelocityDivergence(s.policy(), s.kernel(), Real(s.params().restVolume()), s.neighbors(), points,
-                              s.store().get(s.fields().u), wallGrad, {}, div);
+    computeVelocityDivergence(s.policy(), s.kernel(), Real(s.params().restVolume()), s.neighbors(), points, v, wallGrad,
+                              {}, div);
   report(state, s.particleCount());
 }
 

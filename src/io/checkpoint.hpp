@@ -21,8 +21,9 @@ namespace mixsph {
 // 2: the solver's state holds the last time step taken (DFSPH's parts). 3: the run's loop holds
 // the parts of the frame's steps (stats.csv's `parts`). 4: DFSPH's fields (its pressure is the
 // state field p; no b_i, A_i or, with the dynamic model, viscous force of their own). 5: DFSPH's
-// Chebyshev iterate (pBefore).
-inline constexpr std::uint32_t kCheckpointVersion = 5;
+// Chebyshev iterate (pBefore). 6: DFSPH's predicted velocities as records of four Reals, the
+// fourth the Chebyshev iterate (no pBefore).
+inline constexpr std::uint32_t kCheckpointVersion = 6;
 
 struct CheckpointHeader {
   std::uint32_t version = kCheckpointVersion;

@@ -80,7 +80,8 @@ double meanOver(const ExecutionPolicy& policy, BlockReduction<double>& sum, Inde
 // part of transport_small.json's whole run; its parts and evaluations were the same either way).
 // Returns the evaluations of the forces.
 //
-// With `chebyshev` (rho > 0, and `before` the storage for the iterate before the last), the updates from the
+// With `chebyshev` (rho > 0, and `before` the storage for the iterate before the last: the fourth values of the
+// velocity records, which the evaluations leave), the updates from the
 // kChebyshevFrom-th on are extrapolated from that iterate (Golub & Varga's Chebyshev semi-iteration, as Wang 2015
 // accelerates the Jacobi of projective and position-based dynamics): x <- max(0, before + w_k (J(x) - before)), w_k = 4
 // / (4 - rho^2 w_k-1), the first 2 / (2 - rho^2). Jacobi damps a pressure missing over a whole region (an impact, a
@@ -90,7 +91,8 @@ double meanOver(const ExecutionPolicy& policy, BlockReduction<double>& sum, Inde
 // energy (0.95: 1.8e-5 of it, bound 1e-5).
 struct Chebyshev {
   double rho = 0;
-  std::span<Real> before;
+  std::span<Real> records;  // velocity records (kVelocityRecordReals per particle)
+  Real& before(Index i) const { return records[std::size_t(i) * kVelocityRecordReals + 3]; }
 };
 constexpr int kChebyshevFrom = 3;
 
@@ -99,7 +101,7 @@ int relaxedJacobi(const ExecutionPolicy& policy, BlockReduction<double>& sum, In
                   double tolerance, std::span<Real> x, Evaluate&& evaluate, Error&& error, Update&& update,
                   const Chebyshev& chebyshev = {}) {
   const bool extrapolate = chebyshev.rho > 0;
-  if (extrapolate && (chebyshev.rho >= 1 || chebyshev.before.size() < n))
+  if (extrapolate && (chebyshev.rho >= 1 || chebyshev.records.size() < std::size_t(n) * kVelocityRecordReals))
     throw std::logic_error("relaxedJacobi: the Chebyshev semi-iteration needs rho < 1 and the iterate before");
   const double rho2 = chebyshev.rho * chebyshev.rho;
   double w = 1;
@@ -110,16 +112,16 @@ int relaxedJacobi(const ExecutionPolicy& policy, BlockReduction<double>& sum, In
     if (!extrapolate || it < kChebyshevFrom) {
       const bool keep = extrapolate && it == kChebyshevFrom - 1 && it + 1 < maxIterations;
       forEachParticle(policy, n, [&](Index i) {
-        if (keep) chebyshev.before[i] = x[i];
+        if (keep) chebyshev.before(i) = x[i];
         x[i] = update(i, error(i));
       });
     } else {
       w = it == kChebyshevFrom ? 2 / (2 - rho2) : 4 / (4 - rho2 * w);
       const Real wk = Real(w);
       forEachParticle(policy, n, [&](Index i) {
-        const Real current = x[i], before = chebyshev.before[i];
+        const Real current = x[i], before = chebyshev.before(i);
         x[i] = std::max(Real(0), before + wk * (update(i, error(i)) - before));
-        chebyshev.before[i] = current;
+        chebyshev.before(i) = current;
       });
     }
     // The first evaluation, within the tolerance (above): its update's forces end the solve.
@@ -157,7 +159,8 @@ struct MixtureSolver::SolveContext {
   std::span<const Real> rho, rhoM, wallFlux, points;
   InverseDensity b;
   std::span<const Vec3> wallGrad;
-  std::span<Vec3> f, v;
+  std::span<Vec3> f;
+  std::span<Real> v;  // velocity records (mixture/pressure_solve.hpp)
   SolveScratch scratch;
   std::span<Real> div;
   Index n;
@@ -197,7 +200,7 @@ struct MixtureSolver::SolveContext {
 
   // f(pressure); with fluid = false the fluid's share is in f already (the divergence solve's
   // first, from computeSolveDiagonal). With p2, the fluid's share of f(p2) into f2 from the same pairs.
-  void force(bool fluid = true, std::span<const Real> p2 = {}, std::span<Vec3> f2 = {}) const {
+  void force(bool fluid = true, std::span<const Real> p2 = {}, std::span<Real> f2 = {}) const {
     if (fluid) computePressureForce(solver.policy_, solver.kernel_, solver.neighbors_, points, walls.p, f, p2, f2);
     solver.walls_->addForces(solver.policy_, solver.kernel_, walls, f);
   }
@@ -221,10 +224,9 @@ void MixtureSolver::addIncompressibleFields() {
   // equilibrium model's drift reads the whole acceleration, so it keeps the viscous force and the
   // divergence solve's impulse as one force to add to f.
   if (params_.model != MixtureModel::Dynamic) fields_.fv = store_.add<Vec3>("fv", 1, FieldRole::Scratch);
-  fields_.v = store_.add<Vec3>("v", 1, FieldRole::Scratch);
+  fields_.v = store_.add<Real>("v", kVelocityRecordReals, FieldRole::Scratch);
   fields_.wallGrad = store_.add<Vec3>("wallGrad", 1, FieldRole::Scratch);
   if (walls_->moves()) fields_.wallFlux = store_.add<Real>("wallFlux", 1, FieldRole::Scratch);
-  if (params_.incompressible.chebyshev > 0) fields_.pBefore = store_.add<Real>("pBefore", 1, FieldRole::Scratch);
   fields_.points = store_.add<Real>("points", kSolvePointReals, FieldRole::Scratch);
   // The floor of A_i: half of b_i V0^2 sum_j |grad W_ij|^2 over a full cubic lattice of the
   // spacing. A droplet that barely touches the fluid has A_i -> 0, and its exact diagonal would give
@@ -331,7 +333,8 @@ bool MixtureSolver::solveDivergence() {
   const auto rho = c.rho, rhoM = c.rhoM;
   const std::span<const Real> A = c.scratch.diagonal;
   const InverseDensity b = c.b;
-  const auto f = c.f, v = c.v;
+  const auto f = c.f;
+  const auto v = c.v;
   const auto div = c.div;
   const Index n = c.n;
   const auto active = [&](Index i) { return divergenceActs(rho[i], rhoM[i]); };
@@ -351,7 +354,7 @@ bool MixtureSolver::solveDivergence() {
           return;
         }
         c.force(!std::exchange(first, false));
-        forEachParticle(policy_, n, [&](Index i) { v[i] = u[i] + f[i] * b(i); });
+        forEachParticle(policy_, n, [&](Index i) { setVelocityRecord(v, i, u[i] + f[i] * b(i)); });
         c.divergence();
       },
       [&](Index i) { return active(i) ? div[i] * dt : Real(0); },
@@ -445,7 +448,8 @@ void MixtureSolver::solveDensity(bool held) {
   const auto rho = c.rho, rhoM = c.rhoM;
   const std::span<const Real> A = c.scratch.diagonal;
   const InverseDensity b = c.b;
-  const auto f = c.f, v = c.v;
+  const auto f = c.f;
+  const auto v = c.v;
   const auto div = c.div;
   const Index n = c.n;
   const Real invDt2 = Real(1) / (dt * dt);
@@ -456,7 +460,7 @@ void MixtureSolver::solveDensity(bool held) {
       policy_, errorSum_, n, ip.maxIterations, ip.densityTolerance, p,
       [&](bool measure) {
         if (std::exchange(held, false)) {
-          forEachParticle(policy_, n, [&](Index i) { f[i] = v[i]; });
+          forEachParticle(policy_, n, [&](Index i) { f[i] = velocityRecord(v, i); });
           c.force(false);
         } else {
           c.force();
@@ -464,13 +468,13 @@ void MixtureSolver::solveDensity(bool held) {
         if (!measure) return;
         forEachParticle(policy_, n, [&](Index i) {
           const Vec3 fi = fv.empty() ? f[i] : fv[i] + f[i];
-          v[i] = u[i] + (fi * b(i) + g) * dt;
+          setVelocityRecord(v, i, u[i] + (fi * b(i) + g) * dt);
         });
         c.divergence();
       },
       [&](Index i) { return rho[i] / rhoM[i] + dt * div[i] - Real(1); },
       [&](Index i, Real e) { return std::max(Real(0), p[i] + omega * release(e, band) * invDt2 / A[i]); },
-      Chebyshev{ip.chebyshev, store_.getIfAdded(fields_.pBefore)});
+      Chebyshev{ip.chebyshev, v});
   if (!fv.empty()) forEachParticle(policy_, n, [&](Index i) { f[i] += fv[i]; });
   pressureReport_.densityIterationsTotal += std::uint64_t(it);
 }

@@ -541,8 +541,6 @@ void MixtureSolver::changeParams(const SolverParams& params) {
   const double t = time();
   if (params.pressure != params_.pressure)
     throw std::invalid_argument("changeParams: the pressure solver is fixed for a run");
-  if ((params.incompressible.chebyshev > 0) != fields_.pBefore.valid() && params.pressure == PressureSolver::Dfsph)
-    throw std::invalid_argument("changeParams: the Chebyshev semi-iteration is on or off for a run");
   params_ = params;
   dt_ = params_.timeStep;  // dtLast_ stays the step last taken, which the warm start scales from
   transport_ = PhaseTransport(params_.transport);

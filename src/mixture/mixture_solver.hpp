@@ -51,10 +51,9 @@ struct FluidFields {
   // model.pressure = "dfsph" only (mixture/incompressible_step.cpp):
   FieldId<Real> qSolve;    // the divergence solve's pressure impulse (Pa s), its warm start for the next step
   FieldId<Vec3> fv;        // the viscous force per unit volume; the equilibrium model only
-  FieldId<Vec3> v;         // the velocities the solves predict
+  FieldId<Real> v;         // the velocities the solves predict, as records (kVelocityRecordReals per particle)
   FieldId<Vec3> wallGrad;  // G_i = sum_b V_b grad W_ib
   FieldId<Real> wallFlux;  // c_i = sum_b V_b v_b . grad W_ib; only with moving walls
-  FieldId<Real> pBefore;   // the density solve's iterate before the last (Chebyshev); only if chebyshev > 0
   FieldId<Real> points;    // x_i and V_i, kSolvePointReals per particle (mixture/pressure_solve.hpp)
   FieldId<Real> fluxPoints;  // the transport's x_i and alpha_0,i (two phases; in points' storage with DFSPH)
 };

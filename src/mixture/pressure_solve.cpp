@@ -78,7 +78,7 @@ void computeSolveDiagonal(const ExecutionPolicy& policy, const CubicSplineKernel
 
 void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef,
                           const NeighborList& neighbors, std::span<const Real> points, std::span<const Real> p,
-                          std::span<Vec3> f, std::span<const Real> p2, std::span<Vec3> f2) {
+                          std::span<Vec3> f, std::span<const Real> p2, std::span<Real> f2) {
   const CubicSplineKernel kernel = kernelRef;
   auto with = [&](auto two) {
     constexpr bool T2 = decltype(two)::value;
@@ -101,26 +101,30 @@ void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel
         }
       });
       f[i] = laneSum(fx, fy, fz);
-      if constexpr (T2) f2[i] = laneSum(gx, gy, gz);
+      if constexpr (T2) setVelocityRecord(f2, i, laneSum(gx, gy, gz));
     });
   };
   p2.empty() ? with(std::false_type{}) : with(std::true_type{});
 }
 
 void computeVelocityDivergence(const ExecutionPolicy& policy, const CubicSplineKernel& kernelRef, Real V0,
-                               const NeighborList& neighbors, std::span<const Real> points, std::span<const Vec3> v,
+                               const NeighborList& neighbors, std::span<const Real> points, std::span<const Real> v,
                                std::span<const Vec3> wallGrad, std::span<const Real> wallFlux, std::span<Real> div) {
   const CubicSplineKernel kernel = kernelRef;
   forEachParticle(policy, Index(points.size() / kSolvePointReals), [&](Index i) {
-    const Vec3 xi = solvePoint(points, i).x, vi = v[i];
+    const Vec3 xi = solvePoint(points, i).x, vi = velocityRecord(v, i);
     Real sum[kLanes] = {};
-    alignas(32) Real vx[kLanes], vy[kLanes], vz[kLanes];  // the group's v_j
-    forEachNeighborRecord(
-        neighbors, points, i, xi, [&](const Index* js) { gatherVec3(v, js, vx, vy, vz); },
-        [&](int t, Index, const Vec3& x_ij, Real, Real w) {
-          const Real g = kernel.gradFactor(std::sqrt(squaredNorm(x_ij)));
-          sum[t] += w * g * dot(vi - Vec3(vx[t], vy[t], vz[t]), x_ij);
-        });
+    forEachNeighborGroup(neighbors, i, [&](const Index* js, int m, Index) {
+      // The group's x_j and v_j (V_j is not read).
+      alignas(32) Real xj[kLanes], yj[kLanes], zj[kLanes], vx[kLanes], vy[kLanes], vz[kLanes];
+      gatherRecords(points.data(), js, xj, yj, zj);
+      gatherRecords(v.data(), js, vx, vy, vz);
+      for (int t = 0; t < kLanes; ++t) {
+        const Vec3 x_ij(xi.x - xj[t], xi.y - yj[t], xi.z - zj[t]);
+        const Real g = kernel.gradFactor(std::sqrt(squaredNorm(x_ij)));
+        sum[t] += (t < m ? Real(1) : Real(0)) * g * dot(vi - Vec3(vx[t], vy[t], vz[t]), x_ij);
+      }
+    });
     div[i] = V0 * laneSum(sum) + dot(vi, wallGrad[i]) - (wallFlux.empty() ? Real(0) : wallFlux[i]);
   });
 }

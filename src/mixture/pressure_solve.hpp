@@ -53,6 +53,25 @@ inline constexpr Index kSolvePointReals = kRecordReals;
 void writeSolvePoints(const ExecutionPolicy& policy, Real V0, ConstVec3ArrayView x, std::span<const Real> rho,
                       std::span<const Real> rhoM, std::span<Real> points);
 
+// The velocities the solves predict, v_i, as records of kVelocityRecordReals Reals per particle:
+// v_i in the first three, and a fourth that the density solve keeps its Chebyshev iterate in
+// (relaxedJacobi). A neighbour's v_j is then one 16-byte load at a 16-byte stride, which never
+// straddles a cache line; from a Vec3 field (12 bytes) 3 in 16 of those loads did, and the last
+// vector needed a test per group. With the divergence's loop reading x_j alone of the points, it
+// took 1.16 ms against 1.48 to 1.51 (BM_SolveDivergence, 65.6K particles, 2 threads), the same
+// bits. The fourth value costs no memory: the iterate had a field of its own.
+inline constexpr Index kVelocityRecordReals = kRecordReals;
+inline Vec3 velocityRecord(std::span<const Real> v, Index i) {
+  const Real* r = &v[std::size_t(i) * kVelocityRecordReals];
+  return {r[0], r[1], r[2]};
+}
+inline void setVelocityRecord(std::span<Real> v, Index i, const Vec3& value) {
+  Real* r = &v[std::size_t(i) * kVelocityRecordReals];
+  r[0] = value.x;
+  r[1] = value.y;
+  r[2] = value.z;
+}
+
 // A_i of the header, with G_i `wallGrad`. With a pressure q (not empty), the fluid's share of
 // f_i(q) into f as well, from the same pairs: the divergence solve's first force, of its warm
 // start, costs no pass of its own.
@@ -62,17 +81,17 @@ void computeSolveDiagonal(const ExecutionPolicy& policy, const CubicSplineKernel
                           std::span<Vec3> f = {});
 
 // The fluid's share of f_i(p) (Eq. 13 without the walls). With p2 (not empty) the fluid's share of
-// f_i(p2) into f2 as well, from the same pairs and each summed as alone: the divergence solve's
-// last force and the density solve's first, of its warm start (the positions do not change
-// between the two solves).
+// f_i(p2) into f2 as well (velocity records, whose fourth values it leaves), from the same pairs
+// and each summed as alone: the divergence solve's last force and the density solve's first, of
+// its warm start (the positions do not change between the two solves).
 void computePressureForce(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, const NeighborList& neighbors,
                           std::span<const Real> points, std::span<const Real> p, std::span<Vec3> f,
-                          std::span<const Real> p2 = {}, std::span<Vec3> f2 = {});
+                          std::span<const Real> p2 = {}, std::span<Real> f2 = {});
 
-// div_i of the velocities v, fluid and walls: the walls' share is v_i . G_i - c_i with
+// div_i of the velocities v (velocity records), fluid and walls: the walls' share is v_i . G_i - c_i with
 // c_i = sum_b V_b v_b . grad W_ib (BoundaryModel::velocityGradients; empty where no wall moves).
 void computeVelocityDivergence(const ExecutionPolicy& policy, const CubicSplineKernel& kernel, Real V0,
-                               const NeighborList& neighbors, std::span<const Real> points, std::span<const Vec3> v,
+                               const NeighborList& neighbors, std::span<const Real> points, std::span<const Real> v,
                                std::span<const Vec3> wallGrad, std::span<const Real> wallFlux, std::span<Real> div);
 
 }  // namespace mixsph

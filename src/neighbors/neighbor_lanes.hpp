@@ -244,6 +244,24 @@ inline void gatherRecords(const R* records, const Index* js, R (&a)[kLanes], R (
   }
 }
 
+// The first three values of the records alone (v_j of the solves' velocity records).
+template <class R>
+inline void gatherRecords(const R* records, const Index* js, R (&a)[kLanes], R (&b)[kLanes], R (&c)[kLanes]) {
+#if defined(__AVX__)
+  if constexpr (std::is_same_v<R, float>) {
+    auto load = [&](int t) { return _mm_loadu_ps(records + kRecordReals * std::size_t(js[t])); };
+    detail::transposeLanes(load, a, b, c, nullptr);
+    return;
+  }
+#endif
+  for (int t = 0; t < kLanes; ++t) {
+    const R* r = records + kRecordReals * std::size_t(js[t]);
+    a[t] = r[0];
+    b[t] = r[1];
+    c[t] = r[2];
+  }
+}
+
 // The same for a span of Vec3 (three Reals per particle): a[t], b[t], c[t] are v[js[t]]. A
 // 16-byte load reads one Real past its vector, so the last one is read by itself.
 template <class R>
