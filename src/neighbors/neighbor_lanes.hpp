@@ -311,10 +311,22 @@ inline void forEachNeighborRecord(const NeighborList& list, std::span<const Real
   });
 }
 
+// The lanes' sum as a tree, ((v0 + v4) + (v2 + v6)) + ((v1 + v5) + (v3 + v7)), plus 0 (which
+// makes a sum of -0 +0, as adding to 0 did): three vector additions with AVX, where the sum from
+// the first lane to the last was seven dependent ones, each lane read back from the stack. The
+// same order in every build, so the same bits.
 inline Real laneSum(const Real (&v)[kLanes]) {
-  Real s = 0;
-  for (int t = 0; t < kLanes; ++t) s += v[t];
-  return s;
+  static_assert(kLanes == 8);
+#if defined(__AVX__)
+  if constexpr (std::is_same_v<Real, float>) {
+    const __m256 x = _mm256_loadu_ps(v);
+    const __m128 s4 = _mm_add_ps(_mm256_castps256_ps128(x), _mm256_extractf128_ps(x, 1));
+    const __m128 s2 = _mm_add_ps(s4, _mm_movehl_ps(s4, s4));
+    const __m128 s1 = _mm_add_ss(s2, _mm_movehdup_ps(s2));
+    return Real(0) + _mm_cvtss_f32(s1);
+  }
+#endif
+  return Real(0) + (((v[0] + v[4]) + (v[2] + v[6])) + ((v[1] + v[5]) + (v[3] + v[7])));
 }
 
 inline Vec3 laneSum(const Real (&x)[kLanes], const Real (&y)[kLanes], const Real (&z)[kLanes]) {
