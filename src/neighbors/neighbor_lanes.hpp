@@ -244,7 +244,7 @@ inline void gatherRecords(const R* records, const Index* js, R (&a)[kLanes], R (
   }
 }
 
-// The first three values of the records alone (v_j of the solves' velocity records).
+// The first three values of the records alone (x_j of the points, v_j of the solves' velocity records).
 template <class R>
 inline void gatherRecords(const R* records, const Index* js, R (&a)[kLanes], R (&b)[kLanes], R (&c)[kLanes]) {
 #if defined(__AVX__)
