@@ -224,14 +224,14 @@ void writeRecords(const ExecutionPolicy& policy, ConstVec3ArrayView x, std::span
   });
 }
 
+namespace detail {
+// gatherRecords' body: the fourth values too where d is not null.
 template <class R>
-inline void gatherRecords(const R* records, const Index* js, R (&a)[kLanes], R (&b)[kLanes], R (&c)[kLanes],
-                          R (&d)[kLanes]) {
+inline void gatherRecordLanes(const R* records, const Index* js, R* a, R* b, R* c, R* d) {
 #if defined(__AVX__)
   if constexpr (std::is_same_v<R, float>) {
     static_assert(kLanes == 8);
-    auto load = [&](int t) { return _mm_loadu_ps(records + kRecordReals * std::size_t(js[t])); };
-    detail::transposeLanes(load, a, b, c, d);
+    transposeLanes([&](int t) { return _mm_loadu_ps(records + kRecordReals * std::size_t(js[t])); }, a, b, c, d);
     return;
   }
 #endif
@@ -240,26 +240,21 @@ inline void gatherRecords(const R* records, const Index* js, R (&a)[kLanes], R (
     a[t] = r[0];
     b[t] = r[1];
     c[t] = r[2];
-    d[t] = r[3];
+    if (d) d[t] = r[3];
   }
+}
+}  // namespace detail
+
+template <class R>
+inline void gatherRecords(const R* records, const Index* js, R (&a)[kLanes], R (&b)[kLanes], R (&c)[kLanes],
+                          R (&d)[kLanes]) {
+  detail::gatherRecordLanes(records, js, a, b, c, d);
 }
 
 // The first three values of the records alone (x_j of the points, v_j of the solves' velocity records).
 template <class R>
 inline void gatherRecords(const R* records, const Index* js, R (&a)[kLanes], R (&b)[kLanes], R (&c)[kLanes]) {
-#if defined(__AVX__)
-  if constexpr (std::is_same_v<R, float>) {
-    auto load = [&](int t) { return _mm_loadu_ps(records + kRecordReals * std::size_t(js[t])); };
-    detail::transposeLanes(load, a, b, c, nullptr);
-    return;
-  }
-#endif
-  for (int t = 0; t < kLanes; ++t) {
-    const R* r = records + kRecordReals * std::size_t(js[t]);
-    a[t] = r[0];
-    b[t] = r[1];
-    c[t] = r[2];
-  }
+  detail::gatherRecordLanes(records, js, a, b, c, static_cast<R*>(nullptr));
 }
 
 // The same for a span of Vec3 (three Reals per particle): a[t], b[t], c[t] are v[js[t]]. A
