@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
 
 #include "neighbors/cell_sort.hpp"
@@ -236,6 +237,46 @@ TEST(PhaseTransport, LambdaCorrectionMatchesAlgorithmTwoWrittenOutPlainly) {
   }
 }
 
+// The rounds skip a group of neighbours by bits, one per class of pairs that exchange nothing
+// (noFluxClass: k + 2 for a particle pure in phase k, with diffusion); the classes past the bits
+// (phases 6 and up) share class 0's bit. A corner pure in phase 0 next to one pure in phase 8,
+// both beside fluid whose phase 1 drifts away from them: the pure particles lose the phase 1 they
+// do not hold (lambda 0), and a particle pure in phase 8 that was not updated must take back its
+// diffusion with an updated neighbour pure in phase 0.
+TEST(PhaseTransport, LambdaCorrectionWithPhasesPastTheClassBitsMatchesAlgorithmTwo) {
+  constexpr Index K = 10;
+  Block b(8, K, 11);
+  for (Index i = 0; i < b.size(); ++i) {
+    const Vec3 x = b.x[i];
+    Real* a = &b.alpha[std::size_t(i) * K];
+    if (x.x < Real(0.03)) {
+      a[x.y < Real(0.04) ? 0 : 8] = 1;
+      continue;
+    }
+    for (Index k = 0; k < K; ++k) a[k] = Real(1) / Real(K);
+    b.drift[std::size_t(i) * (K - 1) + 1] = Vec3(Real(2), 0, 0) * a[1];
+    b.drift[std::size_t(i) * (K - 1) + 2] = Vec3(Real(-2), 0, 0) * a[2];
+  }
+  const TransportInputs in = b.inputs(Real(1e-2), Real(1e-3));
+  std::map<unsigned, int> classes;
+  for (Index i = 0; i < b.size(); ++i) ++classes[noFluxClass(in, i)];
+  ASSERT_EQ(classes.size(), 3u);
+  ASSERT_GT(classes[0], 0) << "mixed";
+  ASSERT_GT(classes[2], 0) << "pure in phase 0";
+  ASSERT_GT(classes[10], 0) << "pure in phase 8";
+  for (int iterations : {1, 2}) {
+    const std::vector<Real> reference = referenceLambda(in, iterations);
+    LambdaCorrection lambda(iterations);
+    std::vector<Real> pred(b.alpha.size());
+    TransportReport report;
+    lambda.predict({}, in, pred, report);
+    ASSERT_GT(report.correctedParticles, 0u);
+    double worst = 0;
+    for (std::size_t q = 0; q < pred.size(); ++q) worst = std::max(worst, double(std::abs(pred[q] - reference[q])));
+    EXPECT_LT(worst, 1e-5) << iterations << " iterations";
+  }
+}
+
 // DFSPH hands the correction its predicted velocities' storage for its per-particle arrays
 // (TransportInputs::spare), which the solves overwrite between steps: the same bits as with the
 // correction's own arrays, from storage left full of ones, in a correction called again (its
@@ -273,7 +314,7 @@ TEST(PhaseTransport, LambdaCorrectionInSpareStorageGivesTheSameBits) {
         for (Index i = 0; i < n; ++i) ASSERT_EQ(spared.lambda()[i], reference.lambda()[i]) << i;
       }
       EXPECT_EQ(spared.lambda().data(), spare.data());
-      EXPECT_LE(spared.allocatedBytes() + std::size_t(n) * (2 * sizeof(Real) + 3), reference.allocatedBytes());
+      EXPECT_LE(spared.allocatedBytes() + std::size_t(n) * (2 * sizeof(Real) + 4), reference.allocatedBytes());
       if (b == &corner) {
         EXPECT_LT(r1.correctedParticles * 64, n) << "few to correct";
       }

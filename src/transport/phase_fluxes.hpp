@@ -39,7 +39,7 @@ struct TransportInputs {
   std::span<const Real> points;
   // Optional: storage that nothing else reads or writes from the transport's start to its end
   // (DFSPH's predicted velocities, which only a part's solves use), which a correction may keep its
-  // per-particle arrays in (LambdaCorrection: 11 bytes of 16) where it would hold its own; others
+  // per-particle arrays in (LambdaCorrection: 12 bytes of 16) where it would hold its own; others
   // write over it between calls.
   std::span<Real> spare;
 };
