@@ -14,12 +14,11 @@ inline Real pairMin(Real a, Real b) {
   return Real(0.5) * (a + b - std::abs(a - b));
 }
 
-constexpr std::uint8_t kUpdated = 1;
-
 // The classes (noFluxClass) to which an updated particle of class c has a pair that may exchange
 // something, as bits: every class but its own, or every class where c is 0 or past the bits.
 // A particle of class o reads bit classBit(o), which for the classes past the bits is class 0's:
 // set for any updated neighbour, so those evaluate the pairs that exchange exactly nothing too.
+// Never 0, so that a byte not 0 also says that the particle was updated.
 inline unsigned classBit(unsigned c) {
   return c < 8 ? c : 0;
 }
@@ -31,21 +30,21 @@ inline std::uint8_t exchangesWith(unsigned c) {
 // returns whether a fraction is negative. The fluxes T_ij are read from `kept` (Keep) or
 // evaluated again (with two phases from the transport's records, as the prediction's). lambda_ij
 // changed only where i or j was updated this round: if i was not, the groups of neighbours none
-// of which was are skipped, by the bits `exchanges` (exchangesWith of the updated particles, 0 of
-// the others) OR-ed over the group: a load and an OR a lane, where testing each lane's flag and
+// of which was are skipped, by the bits `exchanges` (exchangesWith of an updated particle's class,
+// 0 for the others) OR-ed over the group: a load and an OR a lane, where testing each lane's flag and
 // class took a chain of seven (that test alone was some 45 % of the first round's time in
 // transport.json's splash).
 template <Index KC, bool Keep>
 bool correctPrediction(const TransportInputs& in, const CubicSplineKernel& kernel, Index i, const Real* lambda,
-                       const Real* before, const std::uint8_t* updated, const std::uint8_t* exchanges,
+                       const Real* before, const std::uint8_t* classes, const std::uint8_t* exchanges,
                        const LambdaCorrection::KeptFlux* kept, Real* pred) {
   const Index K = phaseCount<KC>(in.phases), D = K - 1;
   const Real twoCdV0 = Real(2) * in.diffusion * in.V0, epsH2 = in.epsH2;
   const FluxTerms terms{K, D, in.V0, in.alpha.data(), in.drift.data()};
   const Vec3 xi = in.x[i];
   const Real li = lambda[i], bi = before[i];
-  const bool self = (updated[i] & kUpdated) != 0;
-  const unsigned own = 1u << classBit(updated[i] >> 1);
+  const bool self = exchanges[i] != 0;
+  const unsigned own = 1u << classBit(classes[i]);
   Real acc[KC ? KC - 1 : kMaxPhases][kLanes] = {};
   const bool records = KC == 2 && !Keep && !in.points.empty();
   const TwoPhaseFluxes fluxes(in, kernel, i);
@@ -92,28 +91,28 @@ std::size_t LambdaCorrection::allocatedBytes() const {
 void LambdaCorrection::placeArrays(std::span<Real> spare, Index n) {
   const std::size_t m = n;
   if (spare.size() * sizeof(Real) >= m * (2 * sizeof(Real) + 4)) {
-    // The spare storage is written by others between the calls: the flags that the first
-    // prediction does not write are zeroed again.
+    // The spare storage is written by others between the calls: the flags that are not written
+    // at each call are zeroed again.
     ownReals_ = {};
     ownFlags_ = {};
     lambda_ = spare.first(m);
     lambdaBefore_ = spare.subspan(m, m);
     const std::span<std::uint8_t> flags(reinterpret_cast<std::uint8_t*>(spare.data() + 2 * m), 4 * m);
     negative_ = flags.first(m);
-    updated_ = flags.subspan(m, m);
+    classes_ = flags.subspan(m, m);
     marked_ = flags.subspan(2 * m, m);
     exchanges_ = flags.subspan(3 * m, m);
-    std::fill_n(updated_.data(), 3 * m, std::uint8_t(0));  // updated_, marked_ and exchanges_, in a row
+    std::fill_n(marked_.data(), 2 * m, std::uint8_t(0));  // marked_ and exchanges_, one after the other
     return;
   }
-  // The lambdas are set by predict, negative_ by the first prediction; the other flags are cleared
-  // again after every use, so they need zeroing only when n changes.
+  // The lambdas, negative_ and classes_ are set by predict; the other flags are cleared again after
+  // every use, so they need zeroing only when n changes.
   ownReals_.resize(2 * m);
   if (ownFlags_.size() != 4 * m) ownFlags_.assign(4 * m, 0);
   lambda_ = std::span<Real>(ownReals_).first(m);
   lambdaBefore_ = std::span<Real>(ownReals_).subspan(m, m);
   negative_ = std::span<std::uint8_t>(ownFlags_).first(m);
-  updated_ = std::span<std::uint8_t>(ownFlags_).subspan(m, m);
+  classes_ = std::span<std::uint8_t>(ownFlags_).subspan(m, m);
   marked_ = std::span<std::uint8_t>(ownFlags_).subspan(2 * m, m);
   exchanges_ = std::span<std::uint8_t>(ownFlags_).subspan(3 * m, m);
 }
@@ -142,7 +141,7 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
   }
   // The particles to correct, in increasing order (the same for any thread count): after the
   // first prediction every negative one, after a round those below -tolerance (the header).
-  // With `classes`, each particle's noFluxClass goes into updated_ on the way.
+  // With `classes`, each particle's noFluxClass goes into classes_ on the way.
   auto collectNegatives = [&](Real tolerance, bool classes) {
     listWhere(
         policy, n,
@@ -154,7 +153,7 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
         },
         [&](Index begin, Index end) {
           if (classes)
-            for (Index i = begin; i < end; ++i) updated_[i] = std::uint8_t(noFluxClass(in, i) << 1);
+            for (Index i = begin; i < end; ++i) classes_[i] = noFluxClass(in, i);
         },
         blockOffsets_, negativeList_);
   };
@@ -174,15 +173,14 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
       for (Index k = 0; k < K; ++k)
         if (pred[k] < Real(0)) factor = std::min(factor, a[k] / (a[k] - pred[k]));
       lambda_[i] *= factor;
-      updated_[i] |= kUpdated;
-      exchanges_[i] = exchangesWith(updated_[i] >> 1);
+      exchanges_[i] = exchangesWith(classes_[i]);
     });
     // The particles whose predictions change are the updated ones and their neighbours; they
     // are re-predicted from the pairs whose lambda_ij changed: alpha~_i += dt sum_j
     // (lambda_ij' - lambda_ij) T_ij.
     // A particle that is not re-predicted keeps its sign, which was non-negative: a negative
     // one was updated.
-    const std::uint8_t* updated = updated_.data();
+    const std::uint8_t* classes = classes_.data();
     const std::uint8_t* exchanges = exchanges_.data();
     auto repredict = [&](auto KC, Index i) {
       constexpr Index kc = decltype(KC)::value;
@@ -195,10 +193,10 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
         return;
       }
       if (keepFluxes_)
-        negative_[i] = correctPrediction<kc, true>(in, kernel, i, lambda, before, updated, exchanges,
+        negative_[i] = correctPrediction<kc, true>(in, kernel, i, lambda, before, classes, exchanges,
                                                    fluxes_.data() + pairFluxSlot(neighbors, i) * (K - 1), pred);
       else
-        negative_[i] = correctPrediction<kc, false>(in, kernel, i, lambda, before, updated, exchanges, nullptr, pred);
+        negative_[i] = correctPrediction<kc, false>(in, kernel, i, lambda, before, classes, exchanges, nullptr, pred);
     };
     dispatchPhaseCount(K, [&](auto KC) {
       visitSeedsAndNeighbors(policy, neighbors, n, std::span<const Index>(negativeList_.data(), negatives), marked_,
@@ -208,7 +206,6 @@ void LambdaCorrection::predict(const ExecutionPolicy& policy, const TransportInp
     forEachParticle(policy, negatives, [&](Index t) {
       const Index i = negativeList_[t];
       lambdaBefore_[i] = lambda_[i];
-      updated_[i] &= std::uint8_t(~kUpdated);
       exchanges_[i] = 0;
     });
     collectNegatives(tolerance_, false);

@@ -64,13 +64,12 @@ class LambdaCorrection final : public TransportScheme {
   Real tolerance_;
   // The per-particle arrays: in the transport's spare storage where it has room for them
   // (TransportInputs::spare), else in ownReals_ and ownFlags_. Per particle: lambda and lambda of
-  // the round before; whether a fraction is negative, whether lambda was updated this round (bit
-  // 0; above it the particle's class of pairs that exchange nothing), whether it is listed for
-  // re-prediction, and, if updated this round, the classes it may exchange something with (one
-  // bit each; 0 if not updated).
+  // the round before; whether a fraction is negative, its class of pairs that exchange nothing
+  // (noFluxClass), whether it is listed for re-prediction, and the classes it may exchange
+  // something with if its lambda was updated this round (one bit each, never all 0), else 0.
   void placeArrays(std::span<Real> spare, Index n);
   std::span<Real> lambda_, lambdaBefore_;
-  std::span<std::uint8_t> negative_, updated_, marked_, exchanges_;
+  std::span<std::uint8_t> negative_, classes_, marked_, exchanges_;
   std::vector<Real> ownReals_;
   std::vector<std::uint8_t> ownFlags_;
   std::vector<KeptFlux> fluxes_;
