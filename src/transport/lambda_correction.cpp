@@ -63,7 +63,7 @@ bool correctPrediction(const TransportInputs& in, const CubicSplineKernel& kerne
         // pairFlux with x_j and alpha_0,j from the records and the drifts a group at a time
         // (FluxGroup): the same arithmetic.
         const FluxGroup g(in, js);
-        for (int t = 0; t < kLanes; ++t) acc[0][t] += change(t) * fluxes.of(g, t);
+        fluxes.forEachLane(g, [&](int t, Real T) { acc[0][t] += change(t) * T; });
         return;
       }
     }

@@ -102,7 +102,7 @@ void limitPrediction(const TransportInputs& in, const CubicSplineKernel& kernel,
       if (!in.points.empty()) {
         // The records of the transport's points (FluxGroup): the same arithmetic.
         const FluxGroup g(in, js);
-        for (int t = 0; t < kLanes; ++t) acc[0][t] += ws[t] * fluxes.of(g, t);
+        fluxes.forEachLane(g, [&](int t, Real T) { acc[0][t] += ws[t] * T; });
         return;
       }
     }

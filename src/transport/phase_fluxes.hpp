@@ -138,6 +138,22 @@ struct TwoPhaseFluxes {
   Real of(const FluxGroup& g, int t) const {
     return pairFluxOf(V0, fluxGeometry(kernel, twoCdV0, epsH2, g.offset(xi, t)), qi, g.q(t), ai, g.a[t]);
   }
+  // T_m alone: of(g, t) without diffusion, but for the sign of a zero (T_d is then 0 times a
+  // finite value, +0 or -0). No caller keeps that sign: their sums start at +0 and only add, so
+  // a zero term leaves them as they are, and the limiter takes |T| and 0 - T.
+  Real driftOf(const FluxGroup& g, int t) const {
+    const Vec3 x_ij = g.offset(xi, t);
+    return -V0 * dot(qi + g.q(t), x_ij * kernel.gradFactor(std::sqrt(squaredNorm(x_ij))));
+  }
+  // fn(t, T_ij) for the kLanes lanes of g. Without diffusion T_d's division is left out; the test
+  // is made once a group, so that each lane loop stays vectorised.
+  template <class Fn>
+  void forEachLane(const FluxGroup& g, Fn&& fn) const {
+    if (twoCdV0 == Real(0))
+      for (int t = 0; t < kLanes; ++t) fn(t, driftOf(g, t));
+    else
+      for (int t = 0; t < kLanes; ++t) fn(t, of(g, t));
+  }
 };
 
 // fn(t, j, T_ij, w) for every lane of every group of i's neighbours, two phases, from the
@@ -150,7 +166,7 @@ inline void forEachTwoPhaseFlux(const TransportInputs& in, const CubicSplineKern
   const TwoPhaseFluxes fluxes(in, kernel, i);
   forEachNeighborGroup(*in.neighbors, i, [&](const Index* js, int m, Index) {
     const FluxGroup g(in, js);
-    for (int t = 0; t < kLanes; ++t) fn(t, js[t], fluxes.of(g, t), t < m ? Real(1) : Real(0));
+    fluxes.forEachLane(g, [&](int t, Real T) { fn(t, js[t], T, t < m ? Real(1) : Real(0)); });
   });
 }
 
