@@ -95,9 +95,13 @@ struct FluxTerms {
 // changes sign exactly (the sums q_i + q_j and geo.diffusion are symmetric). The neighbour's
 // offsets are in 32-bit arithmetic (j K < 2^32 for any scene that fits in memory), as vector
 // gathers take them.
-// The same from the phase's drifts q and fractions a of the two particles.
+// The same from the phase's drifts q and fractions a of the two particles; driftFluxOf is its
+// T_m alone, from grad W_ij.
+inline Real driftFluxOf(Real V0, const Vec3& gradW, const Vec3& qi, const Vec3& qj) {
+  return -V0 * dot(qi + qj, gradW);
+}
 inline Real pairFluxOf(Real V0, const FluxGeometry& geo, const Vec3& qi, const Vec3& qj, Real ai, Real aj) {
-  const Real Tm = -V0 * dot(qi + qj, geo.gradW);
+  const Real Tm = driftFluxOf(V0, geo.gradW, qi, qj);
   const Real Td = geo.diffusion * (ai - aj);
   return Tm + Td;
 }
@@ -141,10 +145,7 @@ struct TwoPhaseFluxes {
   // T_m alone: of(g, t) without diffusion, but for the sign of a zero (T_d is then 0 times a
   // finite value, +0 or -0). No caller keeps that sign: their sums start at +0 and only add, so
   // a zero term leaves them as they are, and the limiter takes |T| and 0 - T.
-  Real driftOf(const FluxGroup& g, int t) const {
-    const Vec3 x_ij = g.offset(xi, t);
-    return -V0 * dot(qi + g.q(t), x_ij * kernel.gradFactor(std::sqrt(squaredNorm(x_ij))));
-  }
+  Real driftOf(const FluxGroup& g, int t) const { return driftFluxOf(V0, kernel.gradW(g.offset(xi, t)), qi, g.q(t)); }
   // fn(t, T_ij) for the kLanes lanes of g. Without diffusion T_d's division is left out; the test
   // is made once a group, so that each lane loop stays vectorised.
   template <class Fn>
@@ -158,7 +159,7 @@ struct TwoPhaseFluxes {
 
 // fn(t, j, T_ij, w) for every lane of every group of i's neighbours, two phases, from the
 // records (FluxGroup), w as forEachNeighborLane's. The lambda correction's rounds read their
-// groups so too (FluxGroup, TwoPhaseFluxes::of): at first as slow as the lanes' reads (1.78
+// groups so too (FluxGroup, TwoPhaseFluxes::forEachLane): at first as slow as the lanes' reads (1.78
 // against 1.65 ms per step over transport.json's first 0.6 s); since gatherVec3 tests a group at
 // once, faster (transport 4.61 and 4.73 against 4.89 ms per step in the splash, in turn).
 template <class Fn>
