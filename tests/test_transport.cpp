@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <random>
 
@@ -124,6 +125,40 @@ TEST(PhaseFluxes, DriftCarriesAPhaseTowardsWhereItDrifts) {
     } else {
       EXPECT_GT(change, Real(0));
     }
+  }
+}
+
+// The two-phase records (TransportInputs::points: x_j and alpha_0,j read a group at a time, and
+// without diffusion the drift's flux alone) give the plain pair loop's predictions bit for bit, as
+// the solver's runs rely on. Along x: fluid pure in phase 1 and still, then still fluid of varying
+// fractions (which only diffusion moves), then mixed fluid that drifts.
+TEST(PhaseFluxes, TheRecordsGiveThePlainLoopsPredictionsBitForBit) {
+  Block b(10, 2, 9);
+  for (Index i = 0; i < b.size(); ++i) {
+    const Real x = b.x[i].x;
+    const bool pure = x < Real(0.04), still = x < Real(0.07);
+    b.alpha[2 * i] = pure ? Real(0) : Real(0.2) + Real(3) * b.x[i].y * b.x[i].z / Real(0.01);
+    b.alpha[2 * i + 1] = 1 - b.alpha[2 * i];
+    b.drift[i] = still ? Vec3{} : Vec3(Real(-0.3), Real(0.1), Real(0.05)) * b.alpha[2 * i];
+  }
+  for (const Real diffusion : {Real(0), Real(1e-4)}) {
+    const TransportInputs plain = b.inputs(Real(1e-3), diffusion);
+    std::vector<Real> points(std::size_t(b.size()) * kRecordReals);
+    writeFluxPoints({}, plain.x, plain.alpha, points);
+    TransportInputs records = plain;
+    records.points = points;
+    std::vector<Real> a(b.alpha.size()), c(b.alpha.size());
+    predictUnscaled({}, plain, a);
+    predictUnscaled({}, records, c);
+    int kept = 0, moved = 0;
+    for (std::size_t q = 0; q < a.size(); ++q) {
+      EXPECT_TRUE(a[q] == c[q] && std::signbit(a[q]) == std::signbit(c[q]))
+          << "value " << q << ": " << a[q] << " against " << c[q] << ", diffusion " << diffusion;
+      (c[q] == b.alpha[q] ? kept : moved) += 1;
+    }
+    // Both kinds are there: fractions that nothing moves, and the moved ones.
+    EXPECT_GT(kept, 100);
+    EXPECT_GT(moved, 100);
   }
 }
 
