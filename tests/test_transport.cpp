@@ -137,7 +137,7 @@ TEST(PhaseFluxes, TheRecordsGiveThePlainLoopsPredictionsBitForBit) {
   for (Index i = 0; i < b.size(); ++i) {
     const Real x = b.x[i].x;
     const bool pure = x < Real(0.04), still = x < Real(0.07);
-    b.alpha[2 * i] = pure ? Real(0) : Real(0.2) + Real(3) * b.x[i].y * b.x[i].z / Real(0.01);
+    b.alpha[2 * i] = pure ? Real(0) : Real(0.2) + Real(0.6) * b.x[i].y * b.x[i].z / Real(0.01);  // up to 0.8
     b.alpha[2 * i + 1] = 1 - b.alpha[2 * i];
     b.drift[i] = still ? Vec3{} : Vec3(Real(-0.3), Real(0.1), Real(0.05)) * b.alpha[2 * i];
   }
