@@ -105,9 +105,9 @@ Object<Scene> buildSceneSchema() {
                .min = 0})
       .boolean("keep_fluxes", &TransportParams::keepFluxes,
                {.doc = "Lambda: evaluate the pairs' fluxes again in each correction (the default), or keep them "
-                       "from the first prediction, in 16 bits (about 60 B more per particle; the transport is about "
-                       "a quarter faster where a third of the particles go negative, as in a splash, and the "
-                       "rounding costs some conservation)."})
+                       "from the first prediction, in 16 bits: about 60 B more per particle and some conservation "
+                       "lost to the rounding, and slower (in transport.json's splash the transport took about 1.2 to "
+                       "1.4 times as long with them kept)."})
       .boolean("carry_momentum", &TransportParams::carryMomentum,
                {.doc = "Phase volume that moves into a particle brings its phase velocity: after the transport, "
                        "u_k becomes the volume-weighted mean of the volume that stayed and the volume that came in "
